@@ -39,6 +39,7 @@ COMMANDS: tuple[tuple[str, str], ...] = (
     ("sweep", "studies"),
     ("limit", "studies"),
     ("size", "studies"),
+    ("attempts", "studies"),
     ("montecarlo", "studies"),
     ("compare", "studies"),
     ("calibrate", "studies"),
