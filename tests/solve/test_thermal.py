@@ -107,7 +107,12 @@ def test_the_parts_at_the_node_temperatures_follow_the_set_laws():
     # without the feedback: the operating point's own parts
     c.feedback = False
     motor0, _, _, src0 = c.electrical()
-    assert motor0 is c.model.op.parts["motor"] and src0.g_solenoid == 1.0 / sol.hold_in_resistance
+    # (the hold-in winding then at the ambient temperature by its copper law, as the plain run)
+    t_amb = c.model.op.temperature - 273.15
+    r_amb = sol.hold_in_resistance * (1 + sol.winding_alpha * (t_amb - 20.0))
+    assert motor0 is c.model.op.parts["motor"]
+    assert src0.g_solenoid == pytest.approx(1.0 / r_amb, rel=1e-12)
+    assert src0.g_solenoid == c.model.op.values["solenoid"]["hold_in_conductance"]
     assert SOLENOID == NODE_NAMES.index("solenoid")
 
 
