@@ -17,7 +17,9 @@ and spread files, ``MeasurementError`` for measurements) and names the file.
 from __future__ import annotations
 
 import os
+import re
 import stat
+import sys
 import tomllib
 from pathlib import Path
 from typing import Any
@@ -210,6 +212,33 @@ def nesting_depth(value: Any) -> int:
     return depth
 
 
+_TABLE = re.compile(r"^\s*\[\[?\s*([^\]]+?)\s*\]\]?\s*(#.*)?$")
+_KEY = re.compile(r"^\s*([A-Za-z0-9_.\"' -]+?)\s*=")
+_DIGITS = re.compile(r"\d[\d_]*")
+
+
+def _long_number_at(text: str) -> str | None:
+    """Where the first integer too long for Python to convert stands in the TOML ``text``:
+    ``"line N, <table>.<key>: a D-digit number"``, or None when no line holds one (the
+    line's key and the table header above it, read by pattern: the document did not
+    parse)."""
+    limit = sys.get_int_max_str_digits() or 4300
+    table = ""
+    for number, line in enumerate(text.splitlines(), start=1):
+        header = _TABLE.match(line)
+        if header:
+            table = header.group(1).strip()
+            continue
+        runs = [m.group(0).replace("_", "") for m in _DIGITS.finditer(line)]
+        longest = max((len(r) for r in runs), default=0)
+        if longest > limit:
+            key = _KEY.match(line)
+            name = key.group(1).strip().strip("\"'") if key else "a value"
+            field = f"{table}.{name}" if table and key else name
+            return f"line {number}, {field}: a {longest}-digit number"
+    return None
+
+
 def load_toml(
     path: str | Path,
     what: str,
@@ -241,9 +270,11 @@ def load_toml(
             f"{MAX_NESTING} levels"
         ) from None
     except ValueError as exc:  # "Exceeds the limit (4300 digits) for integer string ..."
+        where = _long_number_at(text)
         raise error(
-            f"{origin}: a number cranksim cannot read ({exc}); every value is a plain "
-            "number of at most a few dozen digits"
+            f"{origin}: {where or f'a number cranksim cannot read ({exc})'}; integers "
+            f"of at most {sys.get_int_max_str_digits() or 4300} digits are read, and every "
+            "value is a plain number of at most a few dozen digits"
         ) from None
     depth = nesting_depth(doc)
     if depth > MAX_NESTING:
