@@ -114,6 +114,9 @@ def test_model_description_lists_parameters_inputs_outputs_with_units(fmu_file):
     assert variables["use_external_supply"].causality == "parameter"
     assert variables["use_external_supply"].type == "Boolean"
     assert variables["solenoid"].type == "Boolean"
+    assert variables["failed"].type == "Boolean" and variables["failed"].causality == "output"
+    assert variables["error_message"].type == "String"
+    assert variables["error_message"].causality == "output"
     assert all(v.description for v in md.modelVariables)
     # start values from the embedded set
     p = load_params(DEFAULT).params
@@ -263,9 +266,12 @@ FAILING_HOST = textwrap.dedent("""
             except Exception as exc:
                 calls.append(str(exc))
                 break
+        failed = bool(fmu.getBoolean([vr["failed"]])[0])
+        error_message = fmu.getString([vr["error_message"]])[0].decode("utf-8", "replace")
         fmu.terminate()
         fmu.freeInstance()
-        out.append({"calls": calls, "messages": messages})
+        out.append({"calls": calls, "messages": messages, "failed": failed,
+                    "error_message": error_message})
     # then a good run in the same host
     res = fmpy.simulate_fmu(d, stop_time=0.2, output_interval=0.01)
     out.append({"good_final_speed_rpm": float(res["crank_speed_rpm"][-1])})
@@ -317,6 +323,8 @@ def test_a_bad_parameter_value_is_logged_and_fails_the_first_step(
     assert errors, result["messages"]
     assert "invalid parameter value" in errors[0] and expected in errors[0], errors[0]
     assert "-26.85" not in " ".join(errors)
+    # the outputs carry it for a host without debug logging
+    assert result["failed"] is True and result["error_message"] == errors[0]
 
 
 def test_an_input_out_of_range_fails_the_step(failing_host_results):
@@ -324,6 +332,7 @@ def test_an_input_out_of_range_fails_the_step(failing_host_results):
     assert result["calls"] == ["fmi2DoStep failed with status 2 (discard)."]
     errors = [m for status, m in result["messages"] if status == 3]
     assert any("supply voltage" in m for m in errors), result["messages"]
+    assert result["failed"] is True and "supply voltage" in result["error_message"]
 
 
 def test_the_host_survives_failed_instances(failing_host_results):
@@ -339,8 +348,9 @@ FAIL_THEN_GOOD = textwrap.dedent("""
     res = fmpy.simulate_fmu(d, stop_time=0.1, output_interval=0.01,
                             start_values={"battery_resistance_Ohm": -1.0})
     assert res["time"][-1] == 0.0, res["time"]  # ended at once: the instance failed
+    assert res["failed"][-1], res["failed"]  # and says so in the result, without logging
     res = fmpy.simulate_fmu(d, stop_time=0.2, output_interval=0.01)
-    assert res["crank_speed_rpm"][-1] > 10.0
+    assert res["crank_speed_rpm"][-1] > 10.0 and not res["failed"].any()
     print("ok", flush=True)
 """)
 

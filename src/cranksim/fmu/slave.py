@@ -15,7 +15,11 @@ parameter schema or the operating point rejects (a negative resistance, a temper
 logging on: pythonfmu filters every message on it); the first ``fmi2DoStep`` then returns
 ``fmi2Discard`` (pythonfmu then reports that the slave wants to terminate: FMPy ends the
 run at the last successful time). A step that fails (an input out of range, a diverged
-integration) is logged the same way and returns ``fmi2Discard``. No FMI call of this slave
+integration) is logged the same way and returns ``fmi2Discard``. So that a host without
+debug logging (FMPy's ``simulate_fmu`` ends quietly on a discard) still sees why, the
+outputs ``failed`` (Boolean) and ``error_message`` (String) carry the first failure from
+the moment it happened, in the host's result rows. ``fmi2Error`` itself cannot be returned
+safely from pythonfmu 0.7 (its only release with this API), see below. No FMI call of this slave
 raises into pythonfmu: after an exception pythonfmu 0.7 releases the instance, its class and
 its log queue in its error handler and again in ``fmi2FreeInstance`` (see
 :meth:`CrankingSystem._guarded`).
@@ -41,7 +45,15 @@ import threading
 from pathlib import Path
 from xml.etree.ElementTree import Element, SubElement
 
-from pythonfmu import Boolean, DefaultExperiment, Fmi2Causality, Fmi2Slave, Fmi2Variability, Real
+from pythonfmu import (
+    Boolean,
+    DefaultExperiment,
+    Fmi2Causality,
+    Fmi2Slave,
+    Fmi2Variability,
+    Real,
+    String,
+)
 from pythonfmu.enums import Fmi2Status
 
 from cranksim.units import ZERO_CELSIUS_K
@@ -198,6 +210,8 @@ class CrankingSystem(Fmi2Slave):
         self.battery_temperature_C = ambient_C
         self.state_of_charge = p.battery.state_of_charge
 
+        self.failed = False
+        self.error_message = ""
         self._in_wrapper = "logger" in kwargs  # pythonfmu's C++ wrapper passes its logger
         self._session = None
         self._error: str | None = None
@@ -206,6 +220,11 @@ class CrankingSystem(Fmi2Slave):
 
     # ------------------------------------------------------------ interface
     def _register(self) -> None:
+        self._register_parameters()
+        self._register_inputs()
+        self._register_outputs()
+
+    def _register_parameters(self) -> None:
         b, c = self._base.params.battery, self._base.params.cable
         par = {"causality": Fmi2Causality.parameter, "variability": Fmi2Variability.fixed}
         self.register_variable(
@@ -272,6 +291,8 @@ class CrankingSystem(Fmi2Slave):
                 "only and the run is the native one (cranksim.solve.cosim)",
             )
         )
+
+    def _register_inputs(self) -> None:
         self.register_variable(
             UnitReal(
                 "supply_voltage_V",
@@ -291,6 +312,27 @@ class CrankingSystem(Fmi2Slave):
                 description="Starter solenoid signal: true closes the main contacts and "
                 "meshes the pinion; false opens them (no starter current, pinion out of "
                 "mesh)",
+            )
+        )
+
+    def _register_outputs(self) -> None:
+        self.register_variable(
+            Boolean(
+                "failed",
+                causality=Fmi2Causality.output,
+                variability=Fmi2Variability.discrete,
+                description="true once a parameter, an input or a step has failed: the "
+                "message is in error_message (and logged with status fmi2Error); the "
+                "failing fmi2DoStep returns fmi2Discard and the slave asks to terminate",
+            )
+        )
+        self.register_variable(
+            String(
+                "error_message",
+                causality=Fmi2Causality.output,
+                variability=Fmi2Variability.discrete,
+                description="Why the slave failed (the field, the value and what is "
+                "allowed); empty while it has not",
             )
         )
         out = {"causality": Fmi2Causality.output, "variability": Fmi2Variability.continuous}
@@ -406,6 +448,8 @@ class CrankingSystem(Fmi2Slave):
         """
         if self._error is None:
             self._error = message
+            self.failed = True
+            self.error_message = message
         self.log(message, Fmi2Status.error)
         if not self._in_wrapper:
             raise FmuError(message)
