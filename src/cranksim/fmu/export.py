@@ -12,11 +12,12 @@ from __future__ import annotations
 import shutil
 import sys
 import tempfile
+import zipfile
 from collections.abc import Iterable
 from pathlib import Path
 
 from cranksim.errors import CranksimError
-from cranksim.io.atomic import write_file_atomically
+from cranksim.io.atomic import check_output_file, file_marker, write_output_file
 
 SLAVE_MODULE = "cranksim_fmu_slave"  # the slave script's module name inside the FMU
 PARAMS_RESOURCE = "cranksim_params.toml"
@@ -31,7 +32,9 @@ def export_fmu(params_source: str, out: Path, overrides: Iterable[str] = ()) -> 
         Built-in parameter set name or TOML path.
     out : Path
         The ``.fmu`` file to write (replaced atomically: built in a temporary folder next
-        to it, then renamed).
+        to it, then renamed). An existing file is replaced only when cranksim wrote it (the
+        archive's comment carries :func:`~cranksim.io.atomic.file_marker`), else with
+        ``--force`` (:func:`~cranksim.io.atomic.forcing`), as every single-file output.
     overrides : iterable of str
         ``section.key=value`` overrides applied before the set is embedded.
 
@@ -44,7 +47,7 @@ def export_fmu(params_source: str, out: Path, overrides: Iterable[str] = ()) -> 
     ------
     CranksimError
         An unknown or invalid parameter set, a set without an engine, an output path that
-        is not a ``.fmu`` file or cannot be written.
+        is not a ``.fmu`` file, cannot be written or holds a file cranksim did not write.
     """
     from cranksim.model.operating import operating_point
     from cranksim.params.loader import load_params, to_toml
@@ -52,8 +55,7 @@ def export_fmu(params_source: str, out: Path, overrides: Iterable[str] = ()) -> 
     out = Path(out)
     if out.suffix.lower() != ".fmu":
         raise CranksimError(f"--out {out}: the FMU file name must end in .fmu")
-    if out.is_dir():
-        raise CranksimError(f"cannot write {out}: it is a folder")
+    check_output_file(out)  # before the build: a file cranksim did not write needs --force
     loaded = load_params(params_source, list(overrides))
     if loaded.params.engine is None or loaded.params.oil is None:
         raise CranksimError(
@@ -78,7 +80,9 @@ def export_fmu(params_source: str, out: Path, overrides: Iterable[str] = ()) -> 
             params_file = src / PARAMS_RESOURCE
             params_file.write_text(to_toml(loaded), encoding="utf-8")
             built = _build(script, work / "build" / out.name, [params_file])
-            write_file_atomically(out, built.read_bytes())
+            with zipfile.ZipFile(built, "a") as archive:  # the archive comment says who wrote it
+                archive.comment = file_marker("fmu").encode()
+            write_output_file(out, built.read_bytes())
     except OSError as exc:
         raise CranksimError(f"cannot write {out}: {exc.strerror or exc}") from None
     return out
