@@ -9,7 +9,8 @@ It writes ``tests/regression/reference_current.json`` (or the path given): the s
 engine sets, the bench run of the starter set, and a co-simulation session run (the engine
 inside the FMU). ``python tests/regression/make_reference.py --physics-0.1 PATH`` runs the
 same cases with the engine physics of cranksim 0.1 (:data:`PHYSICS_0_1`: the polytrope, the
-5W-30 oil, no accessories), which ``reference_0_1.json`` recorded before the restructure. The
+5W-30 oil, no accessories, the thesis's friction laws), which ``reference_0_1.json`` recorded
+before the restructure; ``--friction NAME`` sets ``models.friction`` of the engine sets. The
 test ``tests/regression/test_regression.py`` compares the current code with both.
 """
 
@@ -32,6 +33,8 @@ PHYSICS_0_1 = {
     # 0.1 kept the hold-in winding at 1.17 Ohm at every temperature (issue 18 put it on its
     # copper law, as the pull-in phase had it): no law restores that
     "solenoid.winding_alpha": 0.0,
+    # 0.1 had the thesis's friction laws (issue 19 made models.friction = components the default)
+    "models.friction": "thesis",
 }
 ENGINE_SETS = ("ned-r78m45", "ned-r78m45-improved")
 TEMPERATURES_C = (-30.0, -19.0, 22.0, 90.0)
@@ -48,14 +51,18 @@ def _clean(obj):
     return obj
 
 
-def collect(physics_0_1: bool = False) -> dict:
+def collect(physics_0_1: bool = False, friction: str | None = None) -> dict:
+    """The reference cases; ``friction`` sets ``models.friction`` of the engine sets (e.g.
+    ``"thesis"``: the laws the reference was recorded with before issue 19)."""
     from cranksim.params.loader import apply_overrides
     from cranksim.params.loader import load_params as _load
 
     def load_params(name):
         loaded = _load(name)
-        if physics_0_1 and name in ("ned-r78m45", "ned-r78m45-improved"):
+        if physics_0_1 and name in ENGINE_SETS:
             loaded = apply_overrides(loaded, PHYSICS_0_1)
+        if friction is not None and name in ENGINE_SETS:
+            loaded = apply_overrides(loaded, {"models.friction": friction})
         return loaded
 
     from cranksim.solve.cosim import CrankingSession
@@ -103,7 +110,12 @@ if __name__ == "__main__":
     args = sys.argv[1:]
     old = "--physics-0.1" in args
     args = [a for a in args if a != "--physics-0.1"]
-    data = collect(physics_0_1=old)
+    friction = None
+    if "--friction" in args:  # --friction NAME: models.friction of the engine sets
+        at = args.index("--friction")
+        friction = args[at + 1]
+        del args[at : at + 2]
+    data = collect(physics_0_1=old, friction=friction)
     target = Path(args[0]) if args else OUT
     target.write_text(json.dumps(data, indent=1, sort_keys=True, default=str) + "\n")
     print(f"wrote {target}")

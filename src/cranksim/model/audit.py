@@ -70,6 +70,7 @@ def energy_audit(
     magnetic: float,
     polarisation_stored: float,
     gas_breakdown: dict[str, float] | None = None,
+    friction_breakdown: dict[str, float] | None = None,
 ) -> dict[str, Any]:
     """Named energies [J] and the closure error of the energy balance.
 
@@ -79,6 +80,9 @@ def energy_audit(
     crankcase) says where the work absorbed by the gas went; it is part of
     ``engine_compression_J`` (with the gas exchange at IVC/EVO and the gas's own energy) and
     is reported beside the balance as ``of_which_gas_*`` rows, not added to it.
+    ``friction_breakdown`` (a friction with film temperatures) says where the friction heat of
+    the films went (``of_which_friction_*``: into the films, conducted to the metal, stored),
+    part of the engine's rubbing and pump rows, beside the balance in the same way.
     """
     acc = dict(zip(AUDIT_NAMES, (float(x) for x in audit), strict=True))
     doc: dict[str, Any] = {"battery_chemical_J": acc["battery_chemical_J"]}
@@ -111,4 +115,6 @@ def energy_audit(
     doc["closure_error_fraction"] = float(abs(chem - spent) / abs(chem)) if chem else 0.0
     for name, value in (gas_breakdown or {}).items():  # beside the balance, not in it
         doc[f"of_which_gas_{name}"] = float(value)
+    for name, value in (friction_breakdown or {}).items():
+        doc[f"of_which_friction_{name}"] = float(value)
     return doc

@@ -521,16 +521,20 @@ def _components(op: Any, packed: Any) -> Any:
 
 
 def film_breakdown(fr: Any) -> dict[str, float] | None:
-    """Where the friction heat of the film nodes went [J] (beside the energy balance): into
-    the films (``heat_in_J``: part of the engine's rubbing and pump rows), conducted to the
-    metal, stored in the films; ``None`` for a friction without film states."""
+    """Where the friction heat of the film nodes went [J], beside the energy balance: into
+    the bearing films (part of ``engine_bearings_J``), the pistons (half the skirts' friction,
+    part of ``engine_skirt_J``) and the pump film (the gerotor's drag, part of
+    ``engine_oil_pump_J``); conducted to the metal; stored in the films. ``None`` for a
+    friction without film states."""
     if not FRICTION.traits_of(fr).get("film_state"):
         return None
-    films = fr.films
-    stored = films["contacts"] * films["capacity"] * (films["temperature"] - fr.metal_temperature)
+    f = fr.films
+    stored = f["contacts"] * f["capacity"] * (f["temperature"] - fr.metal_temperature)
     return {
-        "film_heat_J": float(films["heat_in"].sum()),
-        "film_heat_to_metal_J": float(films["conducted"].sum()),
+        "film_heat_bearings_J": float(f["heat_in"][[MAIN, BIG_END, CAM]].sum()),
+        "film_heat_pistons_J": float(f["heat_in"][PISTON]),
+        "film_heat_pump_J": float(f["heat_in"][PUMP]),
+        "film_heat_to_metal_J": float(f["conducted"].sum()),
         "film_heat_stored_J": float(stored.sum()),
     }
 

@@ -154,6 +154,7 @@ TRACE_FIELDS = (
         "last cycles",
     ),
     Field("heat_release_rate", "W", "combustion heat release rate of all cylinders (a start)"),
+    Field("film_temperature_max", "K", "hottest film temperature of the friction's film nodes"),
 )
 TRACE_NAMES = field_names(TRACE_FIELDS)
 

@@ -90,6 +90,12 @@ GLOSSARY: dict[str, Signal] = {
     "heat_release_rate": Signal(
         "W", "heat_release_rate_kW", 1e-3, "Combustion heat release rate of all cylinders"
     ),
+    "film_temperature_max": Signal(
+        "K",
+        "film_temperature_max_K",
+        1.0,
+        "Hottest film temperature of the friction's film nodes (bearings, pistons, oil pump)",
+    ),
     # the whole start (simulate_start)
     "plunger_travel": Signal("m", "plunger_travel_mm", 1e3, "Solenoid plunger travel"),
     "pinion_travel": Signal("m", "pinion_travel_mm", 1e3, "Pinion travel towards the ring"),
@@ -126,6 +132,7 @@ CSV_ORDER = [
     "blowby_fraction",
     "ignition_integral",
     "heat_release_rate",
+    "film_temperature_max",
     "key",
     "plunger_travel",
     "pinion_travel",

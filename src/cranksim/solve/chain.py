@@ -30,6 +30,7 @@ import numpy as np
 from cranksim.model.audit import energy_audit
 from cranksim.model.cylinder_gas import GAS
 from cranksim.model.engine import ENGINE
+from cranksim.model.friction import FRICTION, film_breakdown
 from cranksim.model.operating import OperatingPoint, operating_point
 from cranksim.model.system import System, build_system
 from cranksim.params.loader import LoadedParameters
@@ -74,6 +75,13 @@ def has_cylinders(system: System) -> bool:
 def has_gas_state(system: System) -> bool:
     """True when the engine's cylinder gas carries a state (temperature, leakage)."""
     return has_cylinders(system) and bool(GAS.traits_of(system.engine.gas).get("gas_state"))
+
+
+def has_film_state(system: System) -> bool:
+    """True when the engine's friction carries film temperatures (``components``)."""
+    return has_cylinders(system) and bool(
+        FRICTION.traits_of(system.engine.friction).get("film_state")
+    )
 
 
 def cylinder_phases(system: System) -> np.ndarray:
@@ -121,9 +129,10 @@ def signals(
     with_fuel: bool = False,
 ) -> dict[str, np.ndarray]:
     """Step 5: the trace columns by their glossary names, without the ones the system has no
-    use for (a load torque, the gas's, the cylinders', the fuel's), and ``torque_total``."""
+    use for (a load torque, the gas's, the cylinders', the fuel's, the friction films'), and
+    ``torque_total``."""
     return trace_signals(trace, with_load, has_gas_state(system), has_cylinders(system),
-                         with_fuel)  # fmt: skip
+                         with_fuel, with_films=has_film_state(system))  # fmt: skip
 
 
 def trace_signals(
@@ -132,10 +141,14 @@ def trace_signals(
     with_gas: bool,
     with_cylinders: bool = True,
     with_fuel: bool = False,
+    with_films: bool = False,
 ) -> dict[str, np.ndarray]:
     """The trace columns of a run by their glossary names, without the ones it has no use
-    for (a load torque, the gas's, the cylinders', the fuel's), and ``torque_total``."""
+    for (a load torque, the gas's, the cylinders', the fuel's, the friction films'), and
+    ``torque_total``."""
     s = signals_of(trace)
+    if not with_films:  # a friction without film temperatures
+        del s["film_temperature_max"]
     if not with_cylinders:  # an engine without cylinders has no pressure
         del s["peak_cylinder_pressure"]
     if not with_load:
@@ -167,12 +180,20 @@ def gas_breakdown(system: System) -> dict[str, float] | None:
     }
 
 
+def friction_breakdown(system: System) -> dict[str, float] | None:
+    """Where the friction heat of the film nodes went [J], or None (no film states)."""
+    if not has_cylinders(system):
+        return None
+    return film_breakdown(system.engine.friction)
+
+
 def audit(run: Run) -> dict[str, Any]:
     """Step 7: the energy balance of the run (:func:`cranksim.model.audit.energy_audit`)."""
     info = run.info[0]
     return energy_audit(
         run.audit, info["clutch_engagement_J"], *run.stored_energies(),
         gas_breakdown=gas_breakdown(run.system),
+        friction_breakdown=friction_breakdown(run.system),
     )  # fmt: skip
 
 

@@ -35,6 +35,7 @@ from cranksim.model.electrical import (
 from cranksim.model.engine import (
     clutch_can_release,
     engine_advance,
+    engine_friction_outputs,
     engine_gas_outputs,
     starter_loaded,
 )
@@ -183,6 +184,7 @@ def _row(sys, src, t, i, wm, theta, w, coupled, st, groups):
         blowby_fraction=blowby,
         ignition_integral=ignition,
         heat_release_rate=heat_rate,
+        film_temperature_max=engine_friction_outputs(sys.engine),
     )
 
 
