@@ -23,6 +23,7 @@ steady speed to compare.
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -36,6 +37,10 @@ DURATION = 1.5  # [s]
 BASE = "ned-r78m45"
 # what a variant needs besides its name (an engine without cylinders needs a load)
 NEEDS = {("engine", "inertia"): {"load_torque": 20.0}}
+# parameters a variant needs besides its name (a measured friction map: the synthetic one of
+# tests/reference, README_friction.md)
+MAP_FILE = Path(__file__).resolve().parents[1] / "reference" / "friction_map_ned_sh.csv"
+SETTINGS = {("friction", "map"): {"engine.friction_map_file": str(MAP_FILE)}}
 # the polytrope carries no gas state: the ignition and heat-transfer closures need first_law,
 # which the base set uses
 
@@ -53,7 +58,8 @@ MATRIX = _matrix()
 
 
 def _run(family: str, variant: str, temperature: float, time_step: float = 1e-3):
-    loaded = apply_overrides(load_params(BASE), {f"models.{family}": variant})
+    settings = {f"models.{family}": variant, **SETTINGS.get((family, variant), {})}
+    loaded = apply_overrides(load_params(BASE), settings)
     kw = NEEDS.get((family, variant), {})
     return simulate(loaded, temperature, duration=DURATION, time_step=time_step, **kw)
 

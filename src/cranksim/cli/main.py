@@ -614,6 +614,7 @@ def build_parser() -> argparse.ArgumentParser:
     add_start_command(sub)
     add_report_command(sub)
     add_montecarlo_command(sub)
+    __import__("cranksim.cli.friction", fromlist=["add"]).add(sub)
     allow_negative_values(parser)  # -1e1, -1e-3, -30:90:10 are values in every command
     return parser
 

@@ -34,7 +34,7 @@ from typing import Any
 
 import numpy as np
 
-from cranksim.errors import SimulationError
+from cranksim.errors import ParameterError, SimulationError
 from cranksim.jit import compiled
 from cranksim.model.layouts import PER_CYLINDER_DTYPE, Field, record_dtype
 from cranksim.model.submodel import Family, compiled_tuple, pick, schema_fields
@@ -381,7 +381,8 @@ def _components_parts(fr, eng, w, kin, percyl, want_percyl):
     films[PUMP].power = abs(fr.scale_oil_pump * drag * w)
     pump = fr.scale_oil_pump * (hydraulic + drag)
     bearings = g_be + g_main + t_cam
-    return g_ring, g_skirt, bearings, g_spring, fr.scale_valvetrain * g_vf, pump, drive
+    scale_vt = fr.scale_valvetrain
+    return g_ring, g_skirt, bearings, scale_vt * g_spring, scale_vt * g_vf, pump, drive
 
 
 @jit
@@ -501,6 +502,12 @@ def _components(op: Any, packed: Any) -> Any:
     values["metal_temperature"] = op.oil_temperature
     mu150 = float(vogel_viscosity(HTHS_TEMPERATURE, o.vogel_a, o.vogel_b, o.vogel_t_inf))
     values["viscosity_hths"] = mu150
+    if o.hths <= o.cross_ratio * mu150:
+        raise ParameterError(
+            f"oil.hths = {o.hths:g} Pa s must lie above oil.cross_ratio x the oil's low-shear "
+            f"viscosity at 150 C ({o.cross_ratio:g} x {mu150:.4g} = {o.cross_ratio * mu150:.4g} "
+            "Pa s): the Cross law cannot thin below its base-oil plateau"
+        )
     values["critical_shear_rate_hths"] = cross_critical_shear_rate_from_hths(
         o.hths, mu150, o.cross_ratio, o.cross_exponent
     )

@@ -35,9 +35,13 @@ from cranksim.physics.friction_pnh import (
 )
 from cranksim.physics.volumes import displacement_volume
 
-#: the ratio table's speeds [rad/s]: 20 to 6000 rev/min, geometric (below and above, the end
-#: ratios hold)
-CORRELATION_SPEEDS = np.geomspace(20.0, 6000.0, 28) * np.pi / 30.0
+#: the ratio table's speeds [rad/s]: 20 to 6000 rev/min, about geometric with the round speeds
+#: of motoring data on the grid (below and above, the end ratios hold)
+CORRELATION_SPEEDS = np.array([
+    20.0, 30.0, 40.0, 50.0, 60.0, 80.0, 100.0, 125.0, 150.0, 175.0, 200.0, 250.0, 300.0,
+    350.0, 400.0, 500.0, 600.0, 700.0, 800.0, 1000.0, 1250.0, 1500.0, 2000.0, 2500.0, 3000.0,
+    4000.0, 5000.0, 6000.0,
+]) * np.pi / 30.0  # fmt: skip
 
 
 def engine_displacement(e: Any) -> float:
