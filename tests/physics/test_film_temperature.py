@@ -116,3 +116,16 @@ def test_float_and_array_identical():
         arr = func(temp)
         assert isinstance(arr, np.ndarray)
         np.testing.assert_array_equal(arr, [func(float(t)) for t in temp])
+
+
+def test_couette_effective_viscosity_is_the_harmonic_mean_across_the_gap():
+    # uniform shear stress: mu_eff = 1 / int_0^1 dz / mu(z) with ln mu linear across the gap,
+    # mu(z) = mu_1 (mu_2 / mu_1)**z (quadrature, 1e-12); equal walls give the wall value
+    from scipy.integrate import quad
+
+    for m1, m2 in ((2.0, 0.9), (0.05, 0.3), (1.0, 1.0 + 1e-12)):
+        inv = quad(lambda z, a=m1, b=m2: 1.0 / (a * (b / a) ** z), 0.0, 1.0, epsabs=1e-15)[0]
+        assert ft.couette_effective_viscosity(m1, m2) == pytest.approx(1.0 / inv, rel=1e-12)
+    assert ft.couette_effective_viscosity(1.3, 1.3) == 1.3
+    arr = ft.couette_effective_viscosity(np.array([2.0, 1.3]), np.array([0.9, 1.3]))
+    assert arr[1] == 1.3 and arr[0] == ft.couette_effective_viscosity(2.0, 0.9)

@@ -80,12 +80,13 @@ def test_short_bearing_small_load_linear_limit():
 
 
 def test_short_bearing_eccentricity_solves_load_equation():
-    # round trip through the Ocvirk load capacity for loads 1 N .. 100 kN; tol 1e-9
+    # round trip through the Ocvirk load capacity for loads 1 N .. 100 kN; tol 1e-5 (two
+    # Newton steps: 2e-6 relative in 1 - eps, times d ln W / d ln(1 - eps) <= 4 here)
     w, mu, rb, lb, c = BRG
     load = np.geomspace(1.0, 1e5, 41)
     eps = f.short_bearing_eccentricity_ratio(load, w, mu, rb, lb, c)
     target = load * c**2 / (mu * w * rb * lb**3)
-    np.testing.assert_allclose(f.short_bearing_load_number(eps), target, rtol=1e-9)
+    np.testing.assert_allclose(f.short_bearing_load_number(eps), target, rtol=1e-5)
     assert np.all(np.diff(eps) > 0) and eps[-1] < 1
     # torque grows with the load, never below Petroff; sign follows omega
     t = f.bearing_friction_torque_loaded(w, mu, rb, lb, c, load)
@@ -95,6 +96,21 @@ def test_short_bearing_eccentricity_solves_load_equation():
     )
     # at rest under load: eps at its cap, torque zero (no NaN)
     assert f.bearing_friction_torque_loaded(0.0, mu, rb, lb, c, 5e3) == 0.0
+
+
+def test_short_bearing_eccentricity_against_a_root_finder():
+    # the load equation solved by brentq (xtol 1e-17) for load numbers 1e-8 .. 1e6: the two
+    # Newton steps from the explicit start are within 3e-7 in eps and 2e-6 relative in 1 - eps
+    from scipy.optimize import brentq
+
+    s = np.geomspace(1e-8, 1e6, 401)
+    exact = np.array(
+        [brentq(lambda e, t=t: f.short_bearing_load_number(e) - t, 0.0, 1 - 1e-15, xtol=1e-17)
+         for t in s]
+    )  # fmt: skip
+    eps = f.short_bearing_eccentricity_ratio(s, 1.0, 1.0, 1.0, 1.0, 1.0)  # W c^2/(mu w r L^3)
+    assert np.max(np.abs(eps - exact)) < 3e-7
+    assert np.max(np.abs(eps - exact) / (1 - exact)) < 2e-6
 
 
 def test_short_bearing_load_number_hand_value():

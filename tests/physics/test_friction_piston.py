@@ -86,6 +86,16 @@ def test_side_force_is_the_rod_force_component():
     )
 
 
+def test_rod_force_is_the_hypotenuse_of_axial_and_side_forces():
+    # the rod as a two-force member: |F_rod|**2 = F_ax**2 + N**2 with the side force N of
+    # piston_side_force (tol 1e-12); the sign of the axial force (compression positive)
+    axial = (1.1e6 - P_ATM) * np.pi * BORE**2 / 4 - 1.0 * G_MID[1] * 20.0**2
+    side = f.piston_side_force(1.1e6, P_ATM, BORE, 1.0, *G_MID[1:], 20.0)
+    rod = f.connecting_rod_force(1.1e6, P_ATM, BORE, 1.0, *G_MID[1:], 20.0)
+    assert rod == pytest.approx(np.hypot(axial, side), rel=1e-12)
+    assert f.connecting_rod_force(0.0, P_ATM, BORE, 1.0, *G_MID[1:], 20.0) < 0.0  # tension
+
+
 def test_skirt_load_film_round_trip_with_the_slider_load():
     # h from the side force, then the fixed-incline slider load 0.1602 mu U L**2 b / h**2 with
     # b = d/2 gives the side force back (tol 1e-12)

@@ -70,3 +70,28 @@ def test_sign_nose_value_and_arrays():
         for a in th
     ]  # fmt: skip
     np.testing.assert_array_equal(arr, scal)
+
+
+def test_spring_torque_is_the_lift_law_derivative_and_conservative():
+    # the spring's crank torque F dh/dphi_crank of valvetrain.valve_lift_profile (a separate
+    # plain-Python lift with dh/dx) at 200 N, 25 N/mm: the closed form E_max (pi/D) sin(2 pi x)
+    # to round-off (1e-12 relative); its work over the event is zero (Simpson, 1e-9 of the
+    # positive half's work); the friction is cam_friction_torque_at_crank exactly
+    d_crank = 2 * DUR
+    th = np.linspace(0.0, d_crank, 20001)
+    spring, friction = v.flat_follower_torques_at_crank(th, 0.0, d_crank, 20.0, **SPRING,
+                                                        base_radius=RB, coefficient=0.1,
+                                                        base_load=0.0)  # fmt: skip
+    x = th / d_crank
+    h, dh_dx = vt.valve_lift_profile(x, 8e-3, 200.0, 25e3, "energy-sine")
+    reference = (200.0 + 25e3 * h) * dh_dx / d_crank  # F dh/dtheta_crank
+    np.testing.assert_allclose(spring, reference, rtol=1e-12, atol=1e-12)
+    half = integrate.simpson(np.maximum(spring, 0.0), x=th)
+    assert abs(integrate.simpson(spring, x=th)) < 1e-9 * half
+    f_ref = v.cam_friction_torque_at_crank(th, 0.0, d_crank, 20.0, **SPRING, base_radius=RB,
+                                           coefficient=0.1, base_load=0.0)  # fmt: skip
+    np.testing.assert_allclose(friction, f_ref, rtol=1e-13)
+    # outside the event: no spring torque, the base-circle load's friction only
+    s, fr = v.flat_follower_torques_at_crank(d_crank + 0.5, 0.0, d_crank, -20.0, **SPRING,
+                                             base_radius=RB, coefficient=0.1, base_load=50.0)
+    assert s == 0.0 and fr == pytest.approx(-0.5 * 0.1 * 50.0 * RB, rel=1e-15)

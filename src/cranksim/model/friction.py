@@ -397,7 +397,8 @@ def _components_torques(fr, eng, w, kin, percyl, want_percyl):
 def film_viscosities(fr, eng, w):
     """Each film node's viscosity at its temperature: Vogel, thinned by the Cross law at the
     journal's shear rate ``omega r / c`` in the bearings (crank speed ``w`` [rad/s]); the
-    skirt film the log mean of the liner's (bulk) and the piston's viscosity."""
+    skirt film the Couette mean of the liner's (bulk) and the piston's viscosity
+    (:func:`~cranksim.physics.film_temperature.couette_effective_viscosity`)."""
     films = fr.films
     speeds = (abs(w), abs(w), 0.5 * abs(w))
     radii = (0.5 * fr.main_bearing_diameter, 0.5 * fr.big_end_diameter,

@@ -99,8 +99,9 @@ def film_temperature_step(temperature, heating_power, metal_temperature, capacit
     261.522
     """
     x = np.divide(conductance * dt, capacity)
-    small = x < 1e-8
-    phi = np.where(small, 1.0 - 0.5 * x, -np.expm1(-x) / np.maximum(x, 1e-300))
+    # arithmetic masks, not np.where (which gives 0-d arrays for scalars in numba)
+    small = (x < 1e-8) * 1.0
+    phi = small * (1.0 - 0.5 * x) + (1.0 - small) * np.divide(-np.expm1(-x), np.maximum(x, 1e-300))
     rate = film_temperature_rate(
         temperature, heating_power, metal_temperature, capacity, conductance
     )
@@ -214,23 +215,30 @@ def couette_effective_viscosity(mu_wall_1, mu_wall_2):
     Returns
     -------
     float or ndarray
-        ``mu_eff = (mu_1 - mu_2) / ln(mu_1 / mu_2)`` [Pa s] (``mu_1`` when they are equal).
+        ``mu_eff = mu_1 mu_2 / LM(mu_1, mu_2)`` with the logarithmic mean ``LM = (mu_1 -
+        mu_2) / ln(mu_1 / mu_2)``, i.e. ``mu_1 x / (exp(x) - 1)`` with ``x = ln(mu_1 /
+        mu_2)`` [Pa s] (``mu_1`` when they are equal).
 
     Notes
     -----
     In a Couette film the shear stress is uniform across the gap, so ``tau = U / int_0^h dz /
-    mu(z)`` and ``mu_eff = 1 / mean(1 / mu)``.  With the temperature linear across the gap and
-    the viscosity exponential in temperature (locally Vogel/Reynolds), ``ln mu`` is linear in
-    ``z`` and the mean gives the logarithmic mean of the wall viscosities [D].  Written as
-    ``mu_2 expm1(x) / x`` with ``x = ln(mu_1 / mu_2)``, finite when the walls agree.
+    mu(z)`` and ``1 / mu_eff`` is the mean of ``1 / mu`` across the gap.  With the temperature
+    linear across the gap and the viscosity exponential in temperature (locally Vogel/
+    Reynolds), ``ln mu`` is linear in ``z``: ``mu(z) = mu_1 (mu_2 / mu_1)**(z/h)``, and the
+    mean gives the form above [D].  It lies between the walls' values, nearer the thinner
+    oil's (the warmer wall carries the shear).  Written with ``expm1``, finite when the walls
+    agree.
 
     Examples
     --------
-    >>> # liner at -20 C (2.0 Pa s), piston 10 K warmer (0.9 Pa s): 1.1 / ln(2.2222) = 1.3775
+    >>> # liner at -20 C (2.0 Pa s), piston 10 K warmer (0.9 Pa s): x = 0.79851,
+    >>> # 2.0 * 0.79851 / 1.22222 = 1.3066 Pa s
     >>> round(float(couette_effective_viscosity(2.0, 0.9)), 4)
-    1.3775
+    1.3066
     """
     x = np.log(np.divide(mu_wall_1, mu_wall_2))
-    small = np.abs(x) < 1e-8
-    ratio = np.where(small, 1.0 + 0.5 * x, np.divide(np.expm1(x), np.where(small, 1.0, x)))
-    return mu_wall_2 * ratio
+    # arithmetic masks, not np.where (0-d arrays for scalars in numba); expm1(x) + small is
+    # never 0 (x = 0 exactly is small)
+    small = (np.abs(x) < 1e-8) * 1.0
+    ratio = small * (1.0 - 0.5 * x) + (1.0 - small) * np.divide(x, np.expm1(x) + small)
+    return mu_wall_1 * ratio

@@ -198,16 +198,17 @@ def short_bearing_eccentricity_ratio(load, omega, mu, radius, length, clearance)
 
     Notes
     -----
-    Inverts :func:`short_bearing_load_number` (monotonic from 0 to infinity): three Newton
+    Inverts :func:`short_bearing_load_number` (monotonic from 0 to infinity): two Newton
     steps on ``F(eps) = eps sqrt(16 eps**2 + pi**2 (1 - eps**2)) - 4 S (1 - eps**2)**2`` (the
     load equation times ``4 (1 - eps**2)**2``, smooth on ``[0, 1]``) from the explicit start
-    ``1 - eps0**2 = (1 + S)**-0.5`` [D]: it has the large-``S`` limit of the curve, ``1 -
-    eps**2 ~ S**-0.5``, and lies above the root for a small load number ``S``, where ``F ~ pi
-    eps - 4 S`` is nearly linear and one step lands on ``eps ~ 4 S / pi``.  The fixed count
-    makes it one smooth, deterministic expression on floats and arrays alike, cheap enough for
-    the engine kernel (eleven bearings, twice per step): against a bracketing root finder on
-    ``S = 1e-8 .. 1e6`` the error is below ``1e-11`` in ``eps`` and below ``1e-11`` relative
-    in ``1 - eps`` (``tests/physics/test_friction_bearings.py``).
+    ``1 - eps0**2 = (1 + 6 S**2 / (1 + 6 S))**-0.5`` [D], which has the large-``S`` limit of
+    the curve, ``1 - eps**2 ~ S**-0.5``, and lies within 4 % of the root elsewhere (where
+    ``S`` is small, ``F ~ pi eps - 4 S`` is nearly linear and one step lands on ``eps ~ 4 S /
+    pi``).  The fixed count makes it one smooth, deterministic expression on floats and arrays
+    alike, cheap enough for the engine kernel (eleven bearings, twice per step): against a
+    bracketing root finder on ``S = 1e-8 .. 1e6`` the error is below ``3e-7`` in ``eps`` and
+    below ``2e-6`` relative in ``1 - eps`` (``tests/physics/test_friction_bearings.py``), far
+    below what the short-bearing theory itself claims.
     The steady-load (Sommerfeld-number) eccentricity: the squeeze-film term of a dynamically
     loaded bearing (mobility method) is not included.  At zero speed with a load the journal
     rests on the shell: ``eps = 1 - 1e-9``.
@@ -227,8 +228,9 @@ def short_bearing_eccentricity_ratio(load, omega, mu, radius, length, clearance)
     )
     cap = 1.0 - 1e-9
     k = 16.0 - np.pi * np.pi
-    eps = np.minimum(np.sqrt(1.0 - 1.0 / np.sqrt(1.0 + target)), cap)
-    for _ in range(3):
+    start = np.divide(6.0 * target * target, 1.0 + 6.0 * target)
+    eps = np.minimum(np.sqrt(1.0 - 1.0 / np.sqrt(1.0 + start)), cap)
+    for _ in range(2):
         e2 = eps * eps
         q = 1.0 - e2
         root = np.sqrt(np.pi * np.pi + k * e2)
