@@ -321,3 +321,30 @@ def test_keyboard_interrupt_exit_130(capsys, monkeypatch):
     assert code == 130
     assert err.strip() == "cranksim: interrupted"
     assert "Traceback" not in err
+
+
+# ---------------------------------------------------------------- friction (issue 19)
+FRICTION_QUICK = ("friction", "--temperatures", "90", "--speeds", "1000,2000",
+                  "--decay-duration", "0.5")  # fmt: skip
+
+
+def test_friction_json_is_the_study_data(capsys):
+    from cranksim.studies.friction import friction_curves
+
+    doc = run_json(capsys, *FRICTION_QUICK)
+    assert set(doc) == {"command", "parameters", "curves", "decay"}
+    assert doc["curves"]["friction"] == "components"  # the set's default
+    assert doc["curves"]["speeds_rpm"] == pytest.approx([1000.0, 2000.0], rel=1e-12)
+    # the library's numbers, in kPa (the CLI only converts)
+    ref = friction_curves("ned-r78m45", [363.15], [1000 * 3.141592653589793 / 30])
+    assert doc["curves"]["total_kPa"][0][0] == pytest.approx(ref.total[0, 0] / 1e3, rel=1e-12)
+    assert doc["decay"]["speed_rpm"] == pytest.approx(1000.0)
+
+
+def test_friction_table_and_bad_input(capsys, tmp_path):
+    code, out, _ = run(capsys, *FRICTION_QUICK)
+    assert code == 0 and "PNH" in out and "decay at 1000 rpm" in out
+    code, _, err = run(capsys, *FRICTION_QUICK, "--plot")
+    assert code == 2 and "--out" in err and "Traceback" not in err
+    code, _, err = run(capsys, "friction", "--speeds", "0")
+    assert code == 2 and "speeds" in err and "Traceback" not in err

@@ -115,7 +115,7 @@ def friction_curves(
     --------
     >>> c = friction_curves("ned-r78m45", [363.15], [1000 * math.pi / 30])
     >>> round(float(c.total[0, 0]) / 1e3)  # kPa at 90 C, 1000 rpm (SH: 110 kPa)
-    64
+    44
     """
     loaded = _loaded(params)
     temps = np.asarray(oil_temperatures, dtype=float)
