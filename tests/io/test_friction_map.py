@@ -40,7 +40,8 @@ def test_reference_map_reads_back_in_si():
 def test_interpolation_between_rows_and_no_extrapolation(tmp_path):
     p = _write(tmp_path, HEADER + "# a comment\n200,0,300\n400,0,200\n200,20,100\n400,20,80\n")
     m = read_friction_map(p)
-    # 5 C is a quarter of the way from 0 to 20 C: 300 + (100 - 300)/4 = 250, 200 + (80 - 200)/4 = 170 kPa
+    # 5 C is a quarter of the way from 0 to 20 C: 300 + (100 - 300)/4 = 250 kPa,
+    # 200 + (80 - 200)/4 = 170 kPa
     np.testing.assert_allclose(m.at_temperature(278.15), [250e3, 170e3], rtol=1e-12)
     with pytest.raises(ParameterError, match=r"not extrapolated"):
         m.at_temperature(273.15 + 30.0)

@@ -93,5 +93,6 @@ def test_spring_torque_is_the_lift_law_derivative_and_conservative():
     np.testing.assert_allclose(friction, f_ref, rtol=1e-13)
     # outside the event: no spring torque, the base-circle load's friction only
     s, fr = v.flat_follower_torques_at_crank(d_crank + 0.5, 0.0, d_crank, -20.0, **SPRING,
-                                             base_radius=RB, coefficient=0.1, base_load=50.0)
+                                             base_radius=RB, coefficient=0.1,
+                                             base_load=50.0)  # fmt: skip
     assert s == 0.0 and fr == pytest.approx(-0.5 * 0.1 * 50.0 * RB, rel=1e-15)

@@ -5,8 +5,9 @@ viscosity (thesis eq. 4.19, ``T = 2 pi mu omega r^3 L / c``), constant over the 
 their motored FMEP is the hand sum over 5 big ends, 6 mains and 12 cam journals (at half
 speed, referred to the crank by power: x 1/2) times ``4 pi / V_d`` with the Vogel viscosity
 of the set's oil (eq. 4.22) -- tolerance 1e-9; the thesis variant has no film state, so its
-decay is flat (its cycles repeat to 1e-9 after the first, where the gas settles); the components variant's decay falls (the films
-heat by their own shear, ICEF2001's qualitative finding).
+decay is flat (its cycles repeat to 1e-9 after the first, where the gas settles); the
+components variant's decay falls (the films heat by their own shear, ICEF2001's qualitative
+finding).
 """
 
 from __future__ import annotations
