@@ -10,8 +10,16 @@ engine sets, the bench run of the starter set, and a co-simulation session run (
 inside the FMU). ``python tests/regression/make_reference.py --physics-0.1 PATH`` runs the
 same cases with the engine physics of cranksim 0.1 (:data:`PHYSICS_0_1`: the polytrope, the
 5W-30 oil, no accessories, the thesis's friction laws), which ``reference_0_1.json`` recorded
-before the restructure; ``--friction NAME`` sets ``models.friction`` of the engine sets. The
-test ``tests/regression/test_regression.py`` compares the current code with both.
+before the restructure; ``--friction NAME`` sets ``models.friction`` of the engine sets, and
+``--parts simulate,cosim`` records only those parts. Since issue 19 the engine sets default to
+``models.friction = "components"``: ``reference_current.json`` is recorded with ``--friction
+thesis`` (the 0.3 friction laws, bit-identical to its recording before issue 19) and
+``reference_components.json`` (the default friction; the parts that run the engine) with
+
+    python tests/regression/make_reference.py --friction components --parts simulate,cosim \
+        tests/regression/reference_components.json
+
+The test ``tests/regression/test_regression.py`` compares the current code with all three.
 """
 
 from __future__ import annotations
@@ -51,9 +59,15 @@ def _clean(obj):
     return obj
 
 
-def collect(physics_0_1: bool = False, friction: str | None = None) -> dict:
-    """The reference cases; ``friction`` sets ``models.friction`` of the engine sets (e.g.
-    ``"thesis"``: the laws the reference was recorded with before issue 19)."""
+#: the parts of a reference, in the order they are run
+PARTS = ("validate", "characteristic", "simulate", "bench", "cosim")
+
+
+def collect(
+    physics_0_1: bool = False, friction: str | None = None, parts: tuple[str, ...] = PARTS
+) -> dict:
+    """The reference cases of ``parts``; ``friction`` sets ``models.friction`` of the engine
+    sets (e.g. ``"thesis"``: the laws the reference was recorded with before issue 19)."""
     from cranksim.params.loader import apply_overrides
     from cranksim.params.loader import load_params as _load
 
@@ -65,27 +79,40 @@ def collect(physics_0_1: bool = False, friction: str | None = None) -> dict:
             loaded = apply_overrides(loaded, {"models.friction": friction})
         return loaded
 
-    from cranksim.solve.cosim import CrankingSession
     from cranksim.solve.simulate import simulate, simulate_bench
     from cranksim.studies.characteristic import characteristic
     from cranksim.studies.validation import run_validation
 
-    ref: dict = {"validate": [c.to_json() for c in run_validation()]}
-    ref["characteristic"] = {}
-    for name in ("r78m45-bench", "ned-r78m45", "ned-r78m45-improved"):
-        for t_c in (-30.0, 20.0):
-            ch = characteristic(load_params(name), 273.15 + t_c, list(LOADS))
-            ref["characteristic"][f"{name}@{t_c:+.0f}"] = ch.to_json()
-    ref["simulate"] = {}
-    for name in ENGINE_SETS:
-        for t_c in TEMPERATURES_C:
-            r = simulate(load_params(name), 273.15 + t_c, duration=4.0)
-            ref["simulate"][f"{name}@{t_c:+.0f}"] = r.summary
-    r = simulate(load_params("ned-r78m45"), 273.15 - 19.0, duration=2.0, per_cylinder=True,
-                 record_every=3)  # fmt: skip
-    ref["simulate"]["ned-r78m45@-19/per_cylinder"] = r.summary
-    bench = simulate_bench("r78m45-bench", 293.15, load_torque=10.0, duration=0.5)
-    ref["bench"] = bench.summary
+    ref: dict = {}
+    if "validate" in parts:
+        ref["validate"] = [c.to_json() for c in run_validation()]
+    if "characteristic" in parts:
+        ref["characteristic"] = {}
+        for name in ("r78m45-bench", "ned-r78m45", "ned-r78m45-improved"):
+            for t_c in (-30.0, 20.0):
+                ch = characteristic(load_params(name), 273.15 + t_c, list(LOADS))
+                ref["characteristic"][f"{name}@{t_c:+.0f}"] = ch.to_json()
+    if "simulate" in parts:
+        ref["simulate"] = {}
+        for name in ENGINE_SETS:
+            for t_c in TEMPERATURES_C:
+                r = simulate(load_params(name), 273.15 + t_c, duration=4.0)
+                ref["simulate"][f"{name}@{t_c:+.0f}"] = r.summary
+        r = simulate(load_params("ned-r78m45"), 273.15 - 19.0, duration=2.0, per_cylinder=True,
+                     record_every=3)  # fmt: skip
+        ref["simulate"]["ned-r78m45@-19/per_cylinder"] = r.summary
+    if "bench" in parts:
+        bench = simulate_bench("r78m45-bench", 293.15, load_torque=10.0, duration=0.5)
+        ref["bench"] = bench.summary
+    if "cosim" in parts:
+        ref["cosim"] = _cosim(load_params)
+    return _clean(ref)
+
+
+def _cosim(load_params) -> list:
+    """A co-simulation session (the engine inside the FMU): 40 steps of 25 ms at -10 C."""
+    from cranksim.solve.cosim import CrankingSession
+
     s = CrankingSession(load_params("ned-r78m45"), 273.15 - 10.0)
     outs = []
     for k in range(40):
@@ -102,8 +129,7 @@ def collect(physics_0_1: bool = False, friction: str | None = None) -> dict:
                 float(o.clutch_engaged),
             ]
         )
-    ref["cosim"] = outs
-    return _clean(ref)
+    return outs
 
 
 if __name__ == "__main__":
@@ -115,7 +141,12 @@ if __name__ == "__main__":
         at = args.index("--friction")
         friction = args[at + 1]
         del args[at : at + 2]
-    data = collect(physics_0_1=old, friction=friction)
+    parts = PARTS
+    if "--parts" in args:  # --parts a,b: only those parts
+        at = args.index("--parts")
+        parts = tuple(args[at + 1].split(","))
+        del args[at : at + 2]
+    data = collect(physics_0_1=old, friction=friction, parts=parts)
     target = Path(args[0]) if args else OUT
     target.write_text(json.dumps(data, indent=1, sort_keys=True, default=str) + "\n")
     print(f"wrote {target}")

@@ -38,6 +38,16 @@ temperatures) re-recorded only what it changes: the ``ned-r78m45-improved`` entr
 carry ``"warnings"``: outside the fitted range -30..+20 C) and the two new ``validate`` cases
 ``starter-calibrated-both`` and ``starter-holdout-loads``. Every other entry is still the
 cranksim 0.1 recording.
+
+Issue 19 made ``models.friction = "components"`` the default of the engine sets. The two
+references above hold the thesis's friction laws: ``reference_0_1.json`` through
+:data:`make_reference.PHYSICS_0_1` (which selects ``thesis``), ``reference_current.json`` by
+running the current sets with ``models.friction = "thesis"``
+(:func:`test_current_results_unchanged`; bit-identical to its recording before issue 19).
+``reference_components.json`` holds the default friction, the parts that run the engine
+(``simulate``, ``cosim``), recorded by ``make_reference.py --friction components --parts
+simulate,cosim`` (the command is in that script's docstring and ``README.md`` here) and
+compared at :data:`REL_CURRENT` by :func:`test_default_friction_results_unchanged`.
 """
 
 from __future__ import annotations
@@ -90,7 +100,18 @@ def physics_0_1():
 
 @pytest.fixture(scope="module")
 def current():
-    return _collector()()
+    # the thesis's friction laws, as reference_current.json was recorded (issue 19)
+    return _collector()(friction="thesis")
+
+
+#: the parts of reference_components.json: the ones that run the engine
+COMPONENT_PARTS = ("simulate", "cosim")
+
+
+@pytest.fixture(scope="module")
+def default_friction():
+    # the engine sets as they come (models.friction = components since issue 19)
+    return _collector()(parts=COMPONENT_PARTS)
 
 
 PARTS = ["validate", "characteristic", "simulate", "bench", "cosim"]
@@ -141,4 +162,22 @@ def test_current_results_unchanged(current, part):
     ref = json.loads((HERE / "reference_current.json").read_text())
     problems: list[str] = []
     _compare(ref[part], current[part], part, problems, REL_CURRENT[part])
+    assert not problems, "\n".join(problems[:30])
+
+
+def test_the_engine_sets_default_to_the_components_friction():
+    # what reference_components.json is the default of
+    from cranksim.params.loader import load_params
+
+    for name in ("ned-r78m45", "ned-r78m45-improved"):
+        assert load_params(name).params.models.friction == "components", name
+
+
+@pytest.mark.parametrize("part", COMPONENT_PARTS)
+def test_default_friction_results_unchanged(default_friction, part):
+    # reference_components.json: make_reference.py --friction components --parts simulate,cosim
+    ref = json.loads((HERE / "reference_components.json").read_text())
+    problems: list[str] = []
+    _compare(ref[part], default_friction[part], part, problems, REL_CURRENT[part])
+    assert set(ref) == set(COMPONENT_PARTS)
     assert not problems, "\n".join(problems[:30])
