@@ -226,6 +226,19 @@ FOUR_PI = 4.0 * math.pi
 # ---- the model ------------------------------------------------------------------------------
 
 
+class _EngineAndFriction:
+    """The engine tuple with its friction submodel's fields (``models.friction = thesis``:
+    the laws written below) looked up first: the names the thesis's equations use."""
+
+    def __init__(self, engine):
+        self._engine, self._friction = engine, engine.friction
+
+    def __getattr__(self, name):
+        if name in self._friction._fields:
+            return getattr(self._friction, name)
+        return getattr(self._engine, name)
+
+
 class BaselineModel:
     """Right-hand sides and event functions of the two clutch modes (plain NumPy)."""
 
@@ -443,7 +456,7 @@ class BaselineModel:
     def engine(self, theta: float, w: float, p=None) -> tuple[float, float, float]:
         """(loss torque [N m], reciprocating inertia [kg m^2], velocity torque [N m]); ``p``
         the cylinder pressures [Pa] of the first-law gas (None: the polytrope)."""
-        ep = self.ep
+        ep = _EngineAndFriction(self.ep)
         r, rod, dl, bore = ep.crank_radius, ep.rod_length, ep.pin_offset, ep.bore
         mu, patm, mass = (
             ep.oil_viscosity,
@@ -693,6 +706,12 @@ def simulate_baseline(
     """
     loaded = load_params(params) if isinstance(params, str) else params
     p = loaded.params
+    if p.models.friction != "thesis":
+        raise ValueError(
+            f"the baseline writes the thesis's friction laws; {loaded.origin} has "
+            f"models.friction = {p.models.friction!r} (compare like for like: set it to "
+            "'thesis' for both runs)"
+        )
     op = operating_point(loaded, temperature)
     duration = p.simulation.duration if duration is None else float(duration)
     h = p.simulation.time_step if sample_step is None else float(sample_step)

@@ -108,8 +108,10 @@ def main(argv: list[str] | None = None) -> int:
     from cranksim.solve.simulate import simulate
 
     import_s = time.perf_counter() - w0
-    params = load_params("ned-r78m45")
-    # like for like: cranksim and the baseline both on the default set (the first-law gas);
+    # like for like: cranksim and the baseline both on the default set (the first-law gas)
+    # with the friction laws the baseline writes (models.friction = thesis; the set's default
+    # is components since issue 19, which the baseline does not have);
+    params = apply_overrides(load_params("ned-r78m45"), {"models.friction": "thesis"})
     # cranksim on the polytrope only for the cost of the gas model
     poly = apply_overrides(params, {"models.cylinder_gas": "polytrope"})
     duration = params.params.simulation.duration if args.duration is None else args.duration

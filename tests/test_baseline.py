@@ -45,7 +45,9 @@ def baseline():
 
 @pytest.fixture(scope="module", params=["first_law", "polytrope"])
 def runs(request, baseline):
-    params = load_params("ned-r78m45")  # the default set: models.cylinder_gas = "first_law"
+    # the default set (models.cylinder_gas = "first_law") with the friction laws the baseline
+    # writes (the thesis's; the default is components since issue 19)
+    params = apply_overrides(load_params("ned-r78m45"), {"models.friction": "thesis"})
     if request.param != params.params.models.cylinder_gas:
         params = apply_overrides(params, {"models.cylinder_gas": request.param})
     compiled = simulate(params, duration=DURATION)
@@ -106,6 +108,7 @@ def test_first_law_gas_without_losses_is_isentropic(baseline):
     params = apply_overrides(
         load_params("ned-r78m45"),
         {
+            "models.friction": "thesis",
             "models.heat_transfer": "none",
             "engine.blowby_area": 0.0,
             "engine.crevice_volume": 0.0,
