@@ -26,6 +26,7 @@ steady speed to compare.
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -42,7 +43,12 @@ ACTS_WITH = {
     "cylinder_gas": {"engine": "crank_angle"},
     "heat_transfer": {"engine": "crank_angle", "cylinder_gas": "first_law"},
     "ignition_delay": {"engine": "crank_angle", "cylinder_gas": "first_law"},
+    "friction": {"engine": "crank_angle"},
 }
+# parameters a variant needs besides its name (a measured friction map: the synthetic one of
+# tests/reference, README_friction.md)
+MAP_FILE = Path(__file__).resolve().parents[1] / "reference" / "friction_map_ned_sh.csv"
+SETTINGS = {("friction", "map"): {"engine.friction_map_file": str(MAP_FILE)}}
 
 
 def _chosen() -> dict[str, list[str]]:
@@ -83,7 +89,10 @@ IDS = ["+".join(f"{f}={v}" for f, v in sorted(c.items())) for c in COMBOS]
 
 
 def _run(models: dict[str, str], temperature: float, time_step: float = 1e-3):
-    loaded = apply_overrides(load_params(BASE), {f"models.{f}": v for f, v in models.items()})
+    settings = {f"models.{f}": v for f, v in models.items()}
+    for family, variant in models.items():
+        settings.update(SETTINGS.get((family, variant), {}))
+    loaded = apply_overrides(load_params(BASE), settings)
     kw = {"load_torque": 20.0} if models.get("engine") == "inertia" else {}
     return simulate(loaded, temperature, duration=DURATION, time_step=time_step, **kw)
 

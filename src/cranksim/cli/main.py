@@ -40,6 +40,7 @@ COMMANDS: tuple[tuple[str, str], ...] = (
     ("limit", "studies"),
     ("size", "studies"),
     ("attempts", "studies"),
+    ("friction", "studies"),
     ("montecarlo", "studies"),
     ("compare", "studies"),
     ("calibrate", "studies"),
