@@ -1,7 +1,8 @@
 """The outer layers import downwards only (issue 18 item 4): studies draw nothing (no
 matplotlib, no plotting, no report), io knows no results and no parameter schema, results
-write nothing (no io), the command line calls the public API, not the compiled model. Checked on the source of every module (every import statement, also
-the ones inside functions), so that a lazy import cannot hide a wrong direction."""
+write nothing (no io), the command line calls the public API, not the compiled model.
+Checked on the source of every module (every import statement, also the ones inside
+functions), so that a lazy import cannot hide a wrong direction."""
 
 from __future__ import annotations
 
