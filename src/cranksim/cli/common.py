@@ -171,8 +171,9 @@ def add_format_argument(p: Any, what: str) -> None:
         choices=("csv", "parquet"),
         default="csv",
         dest="table_format",
-        help=f"format of {what} in --out: csv (default) or parquet (compressed, exact "
-        "float64 values, the columns' units and descriptions in its metadata)",
+        help=f"format of {what} in --out: csv (default) or parquet (zstd-compressed; a trace "
+        "at the CSV's 8 significant digits, study tables exact; the columns' units and "
+        "descriptions in its metadata)",
     )
 
 

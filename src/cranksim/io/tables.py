@@ -121,10 +121,13 @@ def table_bytes(
 
     Notes
     -----
-    Sizes measured for the default 20 s run of ``ned-r78m45`` (20001 rows, 23 columns):
-    CSV (``%.8g``) 3.98 MB; Parquet with exact float64 1.54 MB (2.6x smaller: the low
-    bytes of a computed float64 are incompressible); Parquet at 8 significant digits
-    1.25 MB (3.2x smaller), with the CSV's values exactly.
+    Sizes measured for the default 20 s run of ``ned-r78m45`` (cranksim 0.3: 20001 rows, 23
+    columns): CSV (``%.8g``) 3.98 MB; Parquet with exact float64 1.54 MB (2.6x smaller: the
+    low bytes of a computed float64 are incompressible); Parquet at 8 significant digits
+    1.25 MB (3.2x smaller), with the CSV's values exactly. With today's trace (more
+    columns: film temperature, thermal and start states) the ratio is about 2.3x at either
+    precision (4.18 MB CSV, 1.82 MB Parquet at 8 digits); ``tests/io/test_tables.py`` holds
+    the accepted floor (issue 23: 2.2x).
 
     Examples
     --------
