@@ -104,8 +104,8 @@ def test_governor_is_a_proportional_band_above_idle(fraction, share):
     fuel = eng.gas.fuel
     w = op.params.start.idle_speed * fraction
     assert _governed(fuel, w) == pytest.approx(share * fuel.fuel_mass, rel=1e-12)
-    # before the ECU has synchronised (cylinder-1 angle below enable_angle) nothing
-    assert _governed(fuel, w, fuel.enable_angle - 1e-9) == 0.0
+    # before the ECU has synchronised (cylinder-1 angle below its enable_angle) nothing
+    assert _governed(fuel, w, float(fuel.ecu[0]["enable_angle"]) - 1e-9) == 0.0
 
 
 def test_a_cold_charge_misfires_every_injection():

@@ -58,8 +58,8 @@ class Start:
 def _start(params: Any = SET, temperature_c: float = 20.0, **kwargs: Any) -> Start:
     captured = []
 
-    def spy(op, gas, theta0):
-        g = start_aids.start_gas(op, gas, theta0)
+    def spy(op, gas, theta0, *more):
+        g = start_aids.start_gas(op, gas, theta0, *more)
         captured.append(g)
         return g
 
@@ -97,15 +97,19 @@ def test_default_step_is_the_sets(warm):
 
 # ---------------------------------------------------------------- a warm start
 def test_warm_start_starts_and_its_times_are_ordered(warm):
-    # Measured: mesh 15.05 ms, first fire 371.4 ms, key release 387.5 ms, idle 517.5 ms.
+    # Measured: mesh 15.05 ms, first fire 371.0 ms, key release 771.0 ms, idle 772.0 ms.
     s = warm.summary
     assert s["started"] is True and s["reason"] is None
-    # causality: the engine cannot fire before it turns (the pinion meshes first); the key
-    # is released at 500 rpm, which the starter alone does not reach (the mean cranking
-    # speed is 225 rpm), so only after a fire; idle is looked for only with the key released
-    # (so key release <= idle holds by construction)
+    # causality: the engine cannot fire before it turns (the pinion meshes first); the
+    # driver releases the key start.key_release_delay after the first fire (the default
+    # rule 'first_fire'), resolved to the step; idle is looked for only with the key
+    # released (so key release <= idle holds by construction)
+    st = load_params(SET).params.start
+    assert st.key_release == "first_fire" and s["key_release_rule"] == "first_fire"
     assert s["time_to_mesh_s"] < s["time_to_first_fire_s"]
     assert s["time_to_first_fire_s"] <= s["key_release_s"] <= s["time_to_idle_s"]
+    release = s["time_to_first_fire_s"] + st.key_release_delay
+    assert release - 1e-9 <= s["key_release_s"] <= release + H + 1e-9
     # the definition of "started", read back from the trace: from time_to_idle_s the speed
     # stays above idle_speed (1 - idle_tolerance) for idle_hold_time
     st = load_params(SET).params.start
@@ -193,10 +197,11 @@ def test_time_to_idle_lies_in_the_published_range(warm):
 def test_hold_in_current_while_cranking_is_the_published_one(warm):
     # Nuckolls, "Let's Talk About Starter Solenoids" (studylib.net/doc/18071280): the coil
     # "might typically draw 8 to 10 amps during engine cranking". The cranking mean of the
-    # hold-in current (thesis 1.17 Ohm across the sagging starter voltage) must lie inside
-    # (measured 8.94 A at +20 C).
+    # hold-in current (thesis 1.17 Ohm across the sagging starter voltage), from the mesh to
+    # the first fire, must lie inside (measured 8.94 A at +20 C).
     s = warm.result.signals
     cranking = (s["key"] > 0.5) & (s["time"] > warm.summary["time_to_mesh_s"])
+    cranking &= s["time"] < warm.summary["time_to_first_fire_s"]
     assert 8.0 <= float(np.mean(s["hold_in_current"][cranking])) <= 10.0
 
 
@@ -225,12 +230,13 @@ def test_record_every_moves_the_times_by_at_most_one_recorded_interval(warm_fine
     assert abs(s["time_to_idle_s"] - ref["time_to_idle_s"]) <= interval + 1e-12
 
 
-def test_key_is_released_at_the_recorded_row_that_reaches_the_release_speed(warm_fine):
-    # module docstring: "the key is released when the crank speed reaches
+def test_key_is_released_at_the_recorded_row_that_reaches_the_release_speed():
+    # start.key_release = 'speed': "the key is released when the crank speed reaches
     # start.key_release_speed"; every step recorded, so within one step of it
     st = load_params(SET).params.start
-    s = warm_fine.summary
-    sig = warm_fine.result.signals
+    run = _start(_with(**{"start.key_release": "speed"}), record_every=1)
+    s = run.summary
+    sig = run.result.signals
     t, w = sig["time"], sig["crank_speed"]
     reached = np.nonzero((t > s["time_to_mesh_s"]) & (w >= st.key_release_speed))[0]
     t_cross = float(t[reached[0]])
@@ -419,3 +425,159 @@ def test_temperature_outside_the_validity_range_is_refused(temperature_c):
 def test_record_every_below_one_is_refused():
     with pytest.raises(SimulationError, match="record_every"):
         simulate_start(SET, C0 + 20.0, record_every=0)
+
+
+# ---------------------------------------------------------------- the key release rules
+def test_key_released_at_the_time_of_the_time_rule():
+    # start.key_release = 'time': released at key_release_time from key-on, to the step (the
+    # last recorded interval resolved step by step)
+    p = _with(**{"start.key_release": "time", "start.key_release_time": 0.55})
+    s = _start(p).summary
+    assert s["key_release_rule"] == "time"
+    assert 0.55 - 1e-9 <= s["key_release_s"] <= 0.55 + H + 1e-9
+
+
+def test_first_fire_rule_keeps_the_starter_on_for_the_delay():
+    # a longer delay keeps the key on longer after the same first fire (the cranking before
+    # the first fire is the same run, so the first fire does not move)
+    a = _start(_with(**{"start.key_release_delay": 0.2})).summary
+    b = _start(_with(**{"start.key_release_delay": 0.6})).summary
+    assert a["time_to_first_fire_s"] == pytest.approx(b["time_to_first_fire_s"], abs=1e-12)
+    for s, d in ((a, 0.2), (b, 0.6)):
+        assert abs(s["key_release_s"] - (s["time_to_first_fire_s"] + d)) <= H + 1e-9
+
+
+# ---------------------------------------------------------------- the glow plugs on the battery
+@pytest.fixture(scope="module")
+def cold_plugs() -> Start:
+    """-25 C with glow plugs (the pre-glow of the Saab table, 12.5 s)."""
+    return _start(temperature_c=-25.0, aid="glow_plugs")
+
+
+def test_glow_plugs_draw_their_current_through_the_battery(cold_plugs):
+    # Ohm's law at the battery, row by row: u_b = u_src - r_b (i_cable + i_aid), with the
+    # cable's current the motor's plus the hold-in winding's and the aid's the recorded
+    # aid current; exact (the trace is the source's own algebra), 1e-9 V
+    op = operating_point(load_params(SET), C0 - 25.0)
+    u0, r_b = op.parts["battery"].u0, op.parts["battery"].r_internal
+    sig = cold_plugs.result.signals
+    s = cold_plugs.summary
+    crank = (sig["time"] > s["time_to_mesh_s"]) & (sig["key"] > 0.5)
+    i_c = sig["current"] + sig["hold_in_current"]
+    expected = u0 - r_b * (i_c + sig["aid_current"])
+    # the plugs are on while cranking (starter heating: off once the engine ran 400 rpm)
+    assert np.all(sig["aid_current"][crank & (sig["time"] < s["time_to_first_fire_s"])] > 10.0)
+    assert np.max(np.abs(sig["battery_voltage"][crank] - expected[crank])) < 1e-9
+    # the pre-glow: 12.5 s at -25 C (Saab: 10 s at -20 C, 15 s at -30 C), the plug hot
+    d = s["aid_detail"]
+    assert d["pre_glow_s"] == pytest.approx(12.5, rel=1e-12)
+    assert 1150.0 < s["plug_temperature_K"] < 1400.0  # 880-1130 C (Duraterm 1000-1100 C)
+    # the energy audit books the plugs' energy and still closes
+    a = s["energy_audit"]
+    assert a["aid_J"] > 100.0 and abs(a["closure_error_fraction"]) < 1e-3
+
+
+def test_glow_plug_current_lowers_the_cranking_voltage_by_ohms_law(cold_plugs, monkeypatch):
+    # The same start with the plugs' load taken off the battery (the plug temperature, hence
+    # the ignition, as before): over the cranking before the first fire the mean battery
+    # voltage is lower with the plugs by between the two Ohm's-law limits of their mean
+    # current I: r_b R_s / (r_b + R_s) I (the motor's current free to follow, R_s = cable +
+    # motor + the hold-in winding across it) and r_b I (the starter's current held).
+    # Measured: 0.166 V for 31 A; limits 0.092 and 0.223 V.
+    from cranksim.model.start_aids import GlowPlugs
+
+    s = cold_plugs.summary
+    with monkeypatch.context() as mp:
+        mp.setattr(GlowPlugs, "conductance", lambda self, u: 0.0)
+        unloaded = _start(temperature_c=-25.0, aid="glow_plugs")
+    end = min(s["time_to_first_fire_s"], unloaded.summary["time_to_first_fire_s"])
+
+    def window(r: Start) -> np.ndarray:
+        t = r.result.signals["time"]
+        return (t > s["time_to_mesh_s"] + 0.01) & (t < end)
+
+    sig, sig0 = cold_plugs.result.signals, unloaded.result.signals
+    drop = float(np.mean(sig0["battery_voltage"][window(unloaded)]) -
+                 np.mean(sig["battery_voltage"][window(cold_plugs)]))  # fmt: skip
+    i_aid = float(np.mean(sig["aid_current"][window(cold_plugs)]))
+    op = operating_point(load_params(SET), C0 - 25.0)
+    m = op.parts["motor"]
+    r_b = op.parts["battery"].r_internal
+    r_m = op.values["cable"]["resistance"] + m.ra + m.r_brush + m.r_stray
+    r_s = 1.0 / (1.0 / r_m + op.values["solenoid"]["hold_in_conductance"])
+    assert r_b * r_s / (r_b + r_s) * i_aid < drop < r_b * i_aid
+
+
+def test_the_plugs_advanced_in_pieces_converge_with_the_piece(cold_plugs):
+    # The plugs' thermal state is advanced between the pieces of the run (their time
+    # constant, 2.5-4.5 s, is 250 times a 10 ms piece; tests/model/test_start_aids.py holds
+    # the pieces against steps of 0.1 ms): pieces of 2 ms instead of 10 ms move the first
+    # fire by less than 1 ms, the battery voltage before it by less than 10 mV and the plug
+    # temperature by less than 2.5 K (a 10 ms piece holds it while it cools at up to
+    # 200 K/s). Measured: 3 us, 1.6 mV, 1.2 K.
+    a = cold_plugs.result
+    b = simulate_start(SET, C0 - 25.0, aid="glow_plugs", chunk_time=0.002)
+    t_fire = a.summary["time_to_first_fire_s"]
+    assert abs(t_fire - b.summary["time_to_first_fire_s"]) < 1e-3
+    grid = np.linspace(a.summary["time_to_mesh_s"], t_fire, 300)
+    for name, tol in (("battery_voltage", 0.01), ("glow_plug_temperature", 2.5)):
+        x = np.interp(grid, a.signals["time"], a.signals[name])
+        y = np.interp(grid, b.signals["time"], b.signals[name])
+        assert np.max(np.abs(x - y)) < tol, name
+
+
+# ---------------------------------------------------------------- the ECU's supply
+def test_the_default_battery_does_not_reset_the_ecu_at_plus_20(warm):
+    e = warm.summary["ecu"]
+    # the reset level of the TLE 4271-2 (4.65 V) with the regulator's and the feed's drops
+    assert e["reset_voltage_V"] == pytest.approx(4.65 + 0.5 + 0.1, rel=1e-12)
+    assert e["resets"] == 0 and e["running_at_end"] and e["injections_not_driven"] == 0
+    assert warm.summary["min_battery_voltage_V"] > e["reset_voltage_V"] + 3.0
+    assert np.all(warm.result.signals["ecu_running"] == 1.0)
+
+
+def test_a_weak_battery_resets_the_ecu_and_costs_the_synchronisation():
+    # A worn battery (three times the internal resistance) at +20 C: the inrush pulls the
+    # battery below the reset level; the ECU boots again after its reboot time above the
+    # release level and must synchronise once more (start.sync_angle from the crank angle
+    # then), so no cylinder is injected before that angle. Measured: reset at 16.5 ms
+    # (5.23 V), running again at 121.5 ms; it still starts.
+    p = _with(**{"battery.r_internal_ref": 0.009})
+    r = _start(p)
+    s, e = r.summary, r.summary["ecu"]
+    st = load_params(SET).params.start
+    assert e["resets"] >= 1 and s["min_battery_voltage_V"] < e["reset_voltage_V"]
+    assert e["last_boot_s"] - e["first_reset_s"] >= st.ecu_reboot_time - 1e-9
+    sig = r.result.signals
+    theta_boot = float(np.interp(e["last_boot_s"], sig["time"], sig["crank_angle"]))
+    # the first injection is at a start of injection after the re-armed enable angle
+    gas = r.gas.state
+    assert float(gas["fuel_injected"].sum()) > 0.0
+    theta_fire = float(gas["first_ignition_theta"][gas["fires"] > 0].min())
+    assert theta_fire > theta_boot + st.sync_angle
+    # the figure's ECU signal (the same state machine on the recorded voltage) agrees
+    assert np.any(sig["ecu_running"] == 0.0)
+
+
+def test_an_ecu_reset_that_ends_the_start_is_the_reason():
+    # four times the internal resistance at -15 C: the ECU resets at the inrush and again
+    # and again, never injects; the reason names the reset level and the time
+    p = _with(**{"battery.r_internal_ref": 0.012, "start.max_cranking_time": 1.5,
+                 "start.time_after_release": 0.2})  # fmt: skip
+    s = simulate_start(p, C0 - 15.0).summary
+    e = s["ecu"]
+    assert s["started"] is False and s["fuel_injected_g"] == 0.0
+    assert s["reason"] == f"ECU reset: battery below 5.25 V at {e['first_reset_s']:.3f} s"
+
+
+def test_injectors_not_driven_is_its_own_reason():
+    # injector drivers specified only from 12 V (a parameter study: the default is the 6 V
+    # of ISO 16750-2 code A) on a battery whose rest voltage is 11.8 V never open the
+    # injectors, key on or off; the ECU itself runs (far above its reset level)
+    p = _battery_at(11.8, C0 + 20.0, **{"start.injector_min_voltage": 12.0,
+                                        "start.max_cranking_time": 1.0,
+                                        "start.time_after_release": 0.2})  # fmt: skip
+    s = simulate_start(p, C0 + 20.0).summary
+    assert s["started"] is False and s["reason"] == "injectors not driven"
+    assert s["ecu"]["resets"] == 0 and s["ecu"]["injections_not_driven"] > 0
+    assert s["fuel_injected_g"] == 0.0

@@ -62,8 +62,9 @@ def add_calibrate_command(subparsers) -> None:
         action="append",
         required=True,
         metavar="FILE",
-        help="characteristic table (a CSV with load_torque_Nm and source columns) "
-        "or measured trace (.csv, .xlsx); repeatable",
+        help="characteristic table (a CSV with load_torque_Nm and source columns), "
+        "measured trace (.csv, .xlsx) or compression reading (a TOML file with a "
+        "[compression] table); repeatable",
     )
     p.add_argument(
         "--source",
@@ -145,7 +146,9 @@ def run_calibrate_command(args) -> int:
     from cranksim.studies.calibrate import (
         calibrate,
         is_characteristic_file,
+        is_compression_file,
         read_characteristic,
+        read_compression_reading,
         read_trace,
         write_calibrated,
     )
@@ -163,6 +166,8 @@ def run_calibrate_command(args) -> int:
             raise CranksimError(f"--against {path}: no such file")
         if is_characteristic_file(path):
             data.append(read_characteristic(path, source, args.temperatures))
+        elif is_compression_file(path):
+            data.append(read_compression_reading(path))
         else:
             data.append(
                 read_trace(
@@ -246,6 +251,9 @@ def run_calibrate_command(args) -> int:
                 f"{q} {100 * v:.2f} %" for q, v in ds["max_abs_relative_error"].items()
             )
             print(f"\n{ds['data']}: max |relative error| {errs}")
+        elif ds["kind"] == "compression":
+            bars = ", ".join(f"{p['model_bar']:.2f}" for p in ds["points"])
+            print(f"\n{ds['data']}: model {bars} bar")
         else:
             errs = ", ".join(
                 f"{q.rsplit('_', 1)[0]} {v:.4g} {q.rsplit('_', 1)[1]}"

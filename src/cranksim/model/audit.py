@@ -14,11 +14,14 @@ from typing import Any
 import numpy as np
 
 from cranksim.jit import compiled
-from cranksim.model.electrical import brush_drop, core_powers, source_current
+from cranksim.model.electrical import brush_drop, cable_current, core_powers, source_current
 from cranksim.model.layouts import AUDIT_NAMES, GROUP_NAMES, Powers
 from cranksim.physics.starter import static_friction_torque
 
 jit = compiled
+
+#: audit rows of parts a run may not have, reported only when they took energy
+OPTIONAL_ROWS = ("aid_J",)
 
 
 @jit
@@ -26,12 +29,14 @@ def powers(m, brushes, core, gear, src, i, wm, w, t_c, t_load, coupled, groups):
     """Instantaneous powers [W] of the audit rows (:data:`~cranksim.model.layouts.Powers`)."""
     u_in = src.u_th - src.r_th * i
     i_s = source_current(src, i)
+    i_c = cable_current(src, i)
+    u_b = u_in + src.r_cable * i_c  # the battery terminals (the start aid's voltage)
     hyst, eddy = core_powers(core, wm, m.friction_smooth_speed)
     p_gear = (1.0 - gear.planetary_efficiency) * t_c * wm if coupled else 0.0
     return Powers(
         battery_chemical_J=src.u0 * i_s,
         battery_resistance_J=src.r_battery * i_s * i_s,
-        cable_J=src.r_cable * i_s * i_s,
+        cable_J=src.r_cable * i_c * i_c,
         solenoid_J=src.g_solenoid * u_in * u_in,
         armature_J=m.ra * i * i,
         brushes_J=brush_drop(brushes, i) * i,
@@ -52,6 +57,7 @@ def powers(m, brushes, core, gear, src, i, wm, w, t_c, t_load, coupled, groups):
         engine_constant_J=groups.constant * w,
         engine_timing_drive_J=groups.timing_drive * w,
         external_load_J=t_load * w,
+        aid_J=src.g_aux * u_b * u_b,
     )
 
 
@@ -100,6 +106,9 @@ def energy_audit(
     for g in GROUP_NAMES:
         doc[f"engine_{g}_J"] = acc[f"engine_{g}_J"]
     doc["external_load_J"] = acc["external_load_J"]
+    for name in OPTIONAL_ROWS:  # a part the run does not have: no row (not a row of 0 J)
+        if acc[name] != 0.0:
+            doc[name] = acc[name]
     doc["kinetic_engine_end_J"] = float(kinetic_engine)
     doc["kinetic_motor_end_J"] = float(kinetic_motor)
     doc["magnetic_end_J"] = float(magnetic)

@@ -29,12 +29,19 @@ from cranksim.jit import compiled
 from cranksim.model.fuel import (
     NoFuel,
     combustion_heat_rate,
+    counts_for_ignition,
+    delay_state,
     ignition_temperature,
     injected_fuel,
+    smallest_ignition,
+    spray_energy,
+    spray_evaporation,
+    spray_start,
 )
 from cranksim.model.gas_closures import heat_coefficient, ignition_delay
 from cranksim.model.layouts import Field
 from cranksim.model.submodel import Family, compiled_tuple, schema_fields
+from cranksim.model.wall import ConstantWall, wall_advance, wall_surface
 from cranksim.physics.compression import cylinder_pressure_at_volume
 from cranksim.physics.gas import (
     closed_zone_rates,
@@ -113,7 +120,14 @@ GAS_STATE_FIELDS = (
     Field("residual_temperature", "K", "residual gas left by a fired cycle (0: none, cold)"),
     Field("air", "kg", "fresh air trapped this cycle (the residual gas excluded)"),
     Field("first_ignition_theta", "rad", "cylinder-1 crank angle of this cylinder's first fire"),
-)
+    Field("droplet", "-", "(d / d0)^2 of the spray's droplets left this cycle (d^2 law)"),
+    Field("droplet_d0sq", "m^2", "initial droplet diameter squared (Sauter mean) this cycle"),
+    Field("vapour", "kg", "fuel evaporated this cycle"),
+    Field("evaporation_heat", "J", "heat the charge gave the evaporating fuel, cumulative"),
+    Field("evaporation_log", "-", "ln of the temperature without over with this cycle's "
+          "evaporative cooling"),
+    Field("wall_temperature", "K", "chamber wall temperature the gas sees"),
+)  # fmt: skip
 GAS_STATE_DTYPE = np.dtype([(f.name, np.float64) for f in GAS_STATE_FIELDS])
 
 
@@ -143,6 +157,7 @@ class FirstLawGas(typing.NamedTuple):
     delay: typing.Any  # the ignition-delay correlation
     state: np.ndarray
     fuel: typing.Any = NoFuel()  # NoFuel (motored) or WiebeFuel (a start)
+    wall: typing.Any = ConstantWall()  # ConstantWall (soak) or LumpedWall (a start)
 
 
 @jit
@@ -206,23 +221,27 @@ def _exchange(gas, eng, k, m, t_gas, th, w):
 
 
 @jit
-def _rates(gas, eng, m, t_gas, th, w, h, mdot, q_fuel):
-    """(dm/dt, dT/dt, wall heat into the gas [W], u(T) [J/kg]) of one cylinder
+def _rates(gas, eng, m, t_gas, th, w, h, mdot, q_fuel, cv_extra, t_wall, h_wall):
+    """(dm/dt, dT/dt, wall heat into the gas [W], u(T) [J/kg], cv [J/(kg K)]) of one cylinder
     (:func:`cranksim.physics.gas.closed_zone_rates` with the air properties of Burcat's NASA
-    polynomials; ``h_wall`` of the crevice and crankcase gas is constant); ``q_fuel`` [W] is
-    the combustion heat release added to the gas (the fuel's own mass and the change of
-    composition are neglected: the start quantity is about 8 % of the trapped mass)."""
+    polynomials; the crevice and the crankcase gas come back at the wall temperature
+    ``t_wall`` [K], enthalpy ``h_wall`` [J/kg]); ``q_fuel`` [W] is the heat the fuel adds to
+    the gas: the combustion heat release less what the evaporating spray takes; ``cv_extra``
+    [J/(kg K)] the vapour's heat capacity per kilogram of gas (the fuel's own mass and the
+    change of composition are neglected otherwise: the start quantity is about 8 % of the
+    trapped mass)."""
     volume, dv_dth, y = _volume(eng, th)
     area = wall_area(
         y + gas.squish_clearance, eng.bore, gas.piston_area_factor, gas.head_area_factor
     )
-    q = wall_heat_flow(h, area, t_gas, gas.wall_temperature)
+    q = wall_heat_flow(h, area, t_gas, t_wall)
     u = u_air(t_gas)
+    cv = cv_air(t_gas) + cv_extra
     dm, dt, _ = closed_zone_rates(
-        m, t_gas, volume, dv_dth * w, q + q_fuel, mdot, gas.crevice_volume, gas.wall_temperature,
-        R_AIR, cv_air(t_gas), gas.wall_enthalpy - u,
+        m, t_gas, volume, dv_dth * w, q + q_fuel, mdot, gas.crevice_volume, t_wall,
+        R_AIR, cv, h_wall - u,
     )  # fmt: skip
-    return dm, dt, q, u
+    return dm, dt, q, u, cv
 
 
 @jit
@@ -238,6 +257,7 @@ def _trap(gas, eng, s, theta_b, th_b):
     volume to the volume at the end of this step (no heat in that part-step), with the
     crevice at the zone's pressure (the mass balance every later step keeps)."""
     t_in = gas.intake_temperature
+    t_w, _ = wall_surface(gas.wall, gas, s)
     m_fresh = eng.ambient_pressure * eng.ivc_volume / (R_AIR * t_in)
     if s.residual_temperature > t_in:  # the hot residual of a fired cycle mixes in
         m_fresh = eng.ambient_pressure * (eng.ivc_volume - eng.clearance_volume) / (R_AIR * t_in)
@@ -250,19 +270,62 @@ def _trap(gas, eng, s, theta_b, th_b):
     v_b, _, _ = _volume(eng, th_b)
     s.temperature = t_in * (eng.ivc_volume / v_b) ** (g - 1.0)
     s.closed = 1.0
-    s.trapped = m + crevice_mass(eng.ambient_pressure, gas.crevice_volume, gas.wall_temperature)
+    s.trapped = m + crevice_mass(eng.ambient_pressure, gas.crevice_volume, t_w)
     # the crevice at the zone's pressure from the start, as every later step projects it
-    s.mass = s.trapped / (1.0 + gas.crevice_volume * s.temperature / (v_b * gas.wall_temperature))
+    s.mass = s.trapped / (1.0 + gas.crevice_volume * s.temperature / (v_b * t_w))
     s.lost = 0.0
     s.ignition_integral = 0.0
     s.fuel = 0.0
     s.ignition_angle = -1.0
     s.heat_rate = 0.0
+    s.droplet = 0.0
+    s.vapour = 0.0
+    s.evaporation_log = 0.0
     s.p0 = s.mass * R_AIR * s.temperature / v_b
     s.v0 = v_b
     s.theta0 = theta_b
     s.gamma0 = gamma_air(s.temperature)
     s.k_theta = 0.0
+
+
+@jit
+def _evo(gas, eng, s):
+    """EVO ends the closed period: the cycle's leakage and ignition integral (of a start: of
+    an injected cycle only), and the residual gas a fired cycle leaves."""
+    s.blowby_fraction = s.lost / s.trapped
+    if counts_for_ignition(gas.fuel, s):
+        s.ignition_last = s.ignition_integral
+    s.residual_temperature = 0.0
+    if s.ignition_angle >= 0.0:  # a fired cycle leaves hot residual gas
+        s.residual_temperature = residual_gas_temperature(
+            s.temperature, s.p0, eng.ambient_pressure, s.gamma0
+        )
+
+
+@jit
+def _ignition(gas, s, c_a, c_b, w_a, w_b, dt, delay_a, theta_b, p_b):
+    """The Livengood-Wu integral (trapezoid) over the part of the step in the ignition window,
+    until the cycle ignites; ``delay_a`` is the (pressure, temperature) the delay sees at the
+    start of the step (:func:`cranksim.model.fuel.delay_state`)."""
+    lo, hi = max(c_a, gas.injection_start), min(c_b, gas.ignition_end)
+    if hi > lo and c_b > c_a and s.ignition_angle < 0.0:
+        p_db, t_db = delay_state(gas.fuel, s, p_b, s.temperature)
+        t_ia = ignition_temperature(gas.fuel, delay_a[1])
+        t_ib = ignition_temperature(gas.fuel, t_db)
+        tau_a = ignition_delay(gas.delay, delay_a[0], t_ia,
+                               mean_piston_speed(gas.stroke, abs(w_a)), abs(w_a))  # fmt: skip
+        tau_b = ignition_delay(gas.delay, p_db, t_ib,
+                               mean_piston_speed(gas.stroke, abs(w_b)), abs(w_b))  # fmt: skip
+        before = s.ignition_integral
+        s.ignition_integral += 0.5 * dt * (1.0 / tau_a + 1.0 / tau_b) * (hi - lo) / (c_b - c_a)
+        if s.fuel > 0.0 and s.ignition_integral >= 1.0:
+            # ignition where the integral reached 1 (linear inside the step's window part)
+            s.ignition_angle = lo + (hi - lo) * (1.0 - before) / (s.ignition_integral - before)
+            if s.fires == 0.0:  # as a cylinder-1 crank angle: theta_b - c_b is its offset
+                s.first_ignition_theta = s.ignition_angle + theta_b - c_b
+            s.fires += 1.0
+    if c_a < gas.ignition_end <= c_b and s.fuel > 0.0 and s.ignition_angle < 0.0:
+        s.misfires += 1.0  # the window closed without ignition: the fuel is lost
 
 
 @jit
@@ -274,15 +337,10 @@ def _first_law_advance(gas, eng, theta_a, w_a, theta_b, w_b, dt):
         c_b = angle_mod(th_b, FOUR_PI)
         if not (eng.ivc < c_b < eng.evo):
             if s.closed > 0.5 and s.trapped > 0.0:  # EVO: the cycle's leakage is complete
-                s.blowby_fraction = s.lost / s.trapped
-                s.ignition_last = s.ignition_integral
-                s.residual_temperature = 0.0
-                if s.ignition_angle >= 0.0:  # a fired cycle leaves hot residual gas
-                    s.residual_temperature = residual_gas_temperature(
-                        s.temperature, s.p0, eng.ambient_pressure, s.gamma0
-                    )
+                _evo(gas, eng, s)
             s.closed = 0.0
             s.heat_rate = 0.0
+            wall_advance(gas.wall, gas, s, 0.0, dt)  # valves open: no gas heat modelled
             continue
         if s.closed < 0.5:
             _trap(gas, eng, s, theta_b, th_b)
@@ -293,50 +351,49 @@ def _first_law_advance(gas, eng, theta_a, w_a, theta_b, w_b, dt):
             s.fuel = injected_fuel(gas.fuel, abs(w_b), theta_b)
             s.fuel_injected += s.fuel
             s.ignition_integral = 0.0
+            s.vapour = 0.0
+            spray_start(gas.fuel, s, m, s.v0)
+        t_w, h_w = wall_surface(gas.wall, gas, s)
+        delay_a = delay_state(gas.fuel, s, s.p0, t_gas)
         h, mdot = _exchange(gas, eng, k, m, t_gas, th_a, w_a)
         qf1 = combustion_heat_rate(gas.fuel, s, c_a, w_a)
         qf2 = combustion_heat_rate(gas.fuel, s, c_b, w_b)
-        dm1, dt1, q1, u1 = _rates(gas, eng, m, t_gas, th_a, w_a, h, mdot, qf1)
+        # the spray's evaporation over the step (d^2 law) and the energy it takes
+        mv_a, mv_b = spray_evaporation(gas.fuel, s, t_gas, dt)
+        mdot_v = (mv_b - mv_a) / dt if dt > 0.0 else 0.0
+        e1, cv_v = spray_energy(gas.fuel, t_gas)
+        qe1 = mdot_v * e1
+        dm1, dt1, q1, u1, cv1 = _rates(gas, eng, m, t_gas, th_a, w_a, h, mdot, qf1 - qe1,
+                                       mv_a * cv_v / m, t_w, h_w)  # fmt: skip
         m_p, t_p = m + dt * dm1, t_gas + dt * dt1
-        dm2, dt2, q2, u2 = _rates(gas, eng, m_p, t_p, th_b, w_b, h, mdot, qf2)
+        e2, _ = spray_energy(gas.fuel, t_p)
+        qe2 = mdot_v * e2
+        dm2, dt2, q2, u2, cv2 = _rates(gas, eng, m_p, t_p, th_b, w_b, h, mdot, qf2 - qe2,
+                                       mv_b * cv_v / m_p, t_w, h_w)  # fmt: skip
         s.mass = m + 0.5 * dt * (dm1 + dm2)
         s.temperature = t_gas + 0.5 * dt * (dt1 + dt2)
         s.lost += dt * mdot
         s.wall_heat -= 0.5 * dt * (q1 + q2)
         s.fuel_heat += 0.5 * dt * (qf1 + qf2)
+        s.evaporation_heat += 0.5 * dt * (qe1 + qe2)
+        # d ln(T_without / T) / dt = q_evap / (m cv T): the cooling this cycle's spray caused
+        s.evaporation_log += 0.5 * dt * (qe1 / (m * cv1 * t_gas) + qe2 / (m_p * cv2 * t_p))
         s.heat_rate = qf2
         # enthalpy carried out (h = u + R T), or in from the crankcase at wall temperature
-        h1 = u1 + R_AIR * t_gas if mdot >= 0.0 else gas.wall_enthalpy
-        h2 = u2 + R_AIR * t_p if mdot >= 0.0 else gas.wall_enthalpy
+        h1 = u1 + R_AIR * t_gas if mdot >= 0.0 else h_w
+        h2 = u2 + R_AIR * t_p if mdot >= 0.0 else h_w
         s.blowby_enthalpy += 0.5 * dt * (h1 + h2) * mdot
+        wall_advance(gas.wall, gas, s, -0.5 * dt * (q1 + q2), dt)
+        t_w, _ = wall_surface(gas.wall, gas, s)
         v_b, _, _ = _volume(eng, th_b)
         # mass exactly conserved: zone + crevice (at p, T_w) + lost = trapped, with
         # m_cr = V_cr p / (R T_w) = m V_cr T / (V T_w) (a projection of the Heun mass)
-        s.mass = (s.trapped - s.lost) / (
-            1.0 + gas.crevice_volume * s.temperature / (v_b * gas.wall_temperature)
-        )
+        s.mass = (s.trapped - s.lost) / (1.0 + gas.crevice_volume * s.temperature / (v_b * t_w))
         p_b = s.mass * R_AIR * s.temperature / v_b
         dth = theta_b - s.theta0
         if abs(dth) > 1e-12:
             s.k_theta = -(math.log(p_b / s.p0) - s.gamma0 * math.log(s.v0 / v_b)) / dth
-        lo, hi = max(c_a, gas.injection_start), min(c_b, gas.ignition_end)
-        if hi > lo and c_b > c_a:  # Livengood-Wu (trapezoid), the part of the step in the window
-            t_ia = ignition_temperature(gas.fuel, t_gas)
-            t_ib = ignition_temperature(gas.fuel, s.temperature)
-            tau_a = ignition_delay(gas.delay, s.p0, t_ia, mean_piston_speed(gas.stroke, abs(w_a)),
-                                   abs(w_a))  # fmt: skip
-            tau_b = ignition_delay(gas.delay, p_b, t_ib,
-                                   mean_piston_speed(gas.stroke, abs(w_b)), abs(w_b))  # fmt: skip
-            before = s.ignition_integral
-            s.ignition_integral += 0.5 * dt * (1.0 / tau_a + 1.0 / tau_b) * (hi - lo) / (c_b - c_a)
-            if s.fuel > 0.0 and s.ignition_angle < 0.0 and s.ignition_integral >= 1.0:
-                # ignition where the integral reached 1 (linear inside the step's window part)
-                s.ignition_angle = lo + (hi - lo) * (1.0 - before) / (s.ignition_integral - before)
-                if s.fires == 0.0:  # as a cylinder-1 crank angle: theta_b - c_b is its offset
-                    s.first_ignition_theta = s.ignition_angle + theta_b - c_b
-                s.fires += 1.0
-        if c_a < gas.ignition_end <= c_b and s.fuel > 0.0 and s.ignition_angle < 0.0:
-            s.misfires += 1.0  # the window closed without ignition: the fuel is lost
+        _ignition(gas, s, c_a, c_b, w_a, w_b, dt, delay_a, theta_b, p_b)
         if c_a < TWO_PI <= c_b:  # compression TDC passed in this step: interpolated to it
             s.tdc_temperature = t_gas + (s.temperature - t_gas) * (TWO_PI - c_a) / (c_b - c_a)
         s.p0, s.v0, s.theta0 = p_b, v_b, theta_b
@@ -354,12 +411,11 @@ def _first_law_outputs(gas):
     n = gas.state.shape[0]
     t_sum = 0.0
     f_sum = 0.0
-    i_min = math.inf
+    i_min = smallest_ignition(gas.fuel, gas.state)
     counted = 0
     q = 0.0
     for k in range(n):
         q += gas.state[k].heat_rate
-        i_min = min(i_min, gas.state[k].ignition_last)
         if gas.state[k].tdc_temperature > 0.0:  # cylinders that have passed a TDC
             t_sum += gas.state[k].tdc_temperature
             f_sum += gas.state[k].blowby_fraction
@@ -378,6 +434,7 @@ def initial_gas_state(
     n = len(eng.phases)
     state = np.zeros(n, dtype=GAS_STATE_DTYPE)
     state["ignition_angle"] = -1.0  # no cylinder has ignited
+    state["wall_temperature"] = wall_temperature  # the soak
     for k in range(n):
         if np.isfinite(eng.first_until[k]):  # closed at rest (pack_engine found it so)
             v = float(eng.v_first[k])

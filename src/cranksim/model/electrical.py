@@ -41,7 +41,8 @@ from cranksim.physics.starter import (
 jit = compiled
 
 # ---- the source seen by the starter: battery behind the cable, reduced with the hold-in
-# winding to its Thevenin equivalent (thesis 2.2, 2.4, 3.7.4) -----------------------------
+# winding to its Thevenin equivalent (thesis 2.2, 2.4, 3.7.4); a start aid (glow plugs, an
+# intake heater) is a conductance across the battery terminals, before the cable --------------
 Source = named_tuple(
     "Source",
     (
@@ -53,27 +54,56 @@ Source = named_tuple(
         Field("v1", "V", "battery polarisation voltage (one-RC model; 0 otherwise)"),
         Field("u_th", "V", "Thevenin voltage at the starter terminals"),
         Field("r_th", "Ohm", "Thevenin resistance at the starter terminals"),
+        Field("g_aux", "S", "start aid across the battery terminals (glow plugs, intake "
+              "heater; 0: none)"),
     ),
     __name__,
-)
+)  # fmt: skip
 
 
 @jit
-def make_source(u_src, r_battery, r_cable, g_solenoid, r1, v1, u0):
+def make_source(u_src, r_battery, r_cable, g_solenoid, r1, v1, u0, g_aux):
     """The :data:`Source` of ``u_src`` [V] behind ``r_battery + r_cable`` [Ohm] with the
-    hold-in winding (conductance ``g_solenoid`` [S]) across the starter terminals."""
-    r_src = r_battery + r_cable
+    hold-in winding (conductance ``g_solenoid`` [S]) across the starter terminals and a load
+    of conductance ``g_aux`` [S] (a start aid) across the battery terminals.
+
+    The aid first reduces the battery to its Thevenin equivalent at its terminals,
+    ``u_src / (1 + r_b g)`` behind ``r_b / (1 + r_b g)`` (a voltage divider; Thevenin's
+    theorem), which the cable and the hold-in winding then see (thesis 3.7.4)."""
+    if g_aux > 0.0:
+        scale = 1.0 / (1.0 + r_battery * g_aux)
+        u_src = u_src * scale
+        r_src = r_battery * scale + r_cable
+    else:
+        r_src = r_battery + r_cable
     if g_solenoid > 0.0:
         u_th, r_th = thevenin_with_shunt(u_src, r_src, 1.0 / g_solenoid)
     else:
         u_th, r_th = u_src, r_src
-    return Source(u0, r_battery, r_cable, g_solenoid, r1, v1, u_th, r_th)
+    return Source(u0, r_battery, r_cable, g_solenoid, r1, v1, u_th, r_th, g_aux)
+
+
+@jit
+def cable_current(src, i):
+    """Current in the cable [A]: the armature current plus the hold-in winding's."""
+    return i + src.g_solenoid * (src.u_th - src.r_th * i)
 
 
 @jit
 def source_current(src, i):
-    """Battery current [A]: the armature current plus the hold-in winding's."""
-    return i + src.g_solenoid * (src.u_th - src.r_th * i)
+    """Battery current [A]: the cable's current plus the start aid's at the battery terminals
+    (``g_aux`` times the terminal voltage, the starter terminal voltage plus the cable's
+    drop)."""
+    i_c = i + src.g_solenoid * (src.u_th - src.r_th * i)
+    if src.g_aux > 0.0:
+        return i_c + src.g_aux * (src.u_th - src.r_th * i + src.r_cable * i_c)
+    return i_c
+
+
+@jit
+def battery_terminal_voltage(src, i):
+    """Battery terminal voltage [V] at armature current ``i`` [A]: ``u0 - v1 - r_b i_s``."""
+    return src.u0 - src.v1 - src.r_battery * source_current(src, i)
 
 
 # ---- battery (models.battery) -------------------------------------------------------------
@@ -209,7 +239,8 @@ def _rc_source(battery, src, v1, soc):
     f = resistance_state_of_charge_factor(soc, battery.r_soc_coefficient)
     u0 = open_circuit_voltage(soc, battery.ocv_empty, battery.ocv_full)
     r_batt = battery.r_internal_full * f
-    return make_source(u0 - v1, r_batt, src.r_cable, src.g_solenoid, battery.r1_full * f, v1, u0)
+    return make_source(u0 - v1, r_batt, src.r_cable, src.g_solenoid, battery.r1_full * f, v1, u0,
+                       src.g_aux)  # fmt: skip
 
 
 @jit
@@ -457,7 +488,7 @@ def _no_supply(supply, src, t):
 @jit
 def _table_supply(supply, src, t):
     u = np.interp(t, supply.times, supply.values)
-    return make_source(u, src.r_battery, src.r_cable, src.g_solenoid, 0.0, 0.0, u)
+    return make_source(u, src.r_battery, src.r_cable, src.g_solenoid, 0.0, 0.0, u, src.g_aux)
 
 
 class ResistingTable(typing.NamedTuple):

@@ -609,9 +609,12 @@ def trace_row(eng, t, y, closed, abut, held, x_pinion, offset):
 
 
 # ------------------------------------------------------------------------------------------
-def engagement_of(op: OperatingPoint, theta0: float) -> Engagement:
+def engagement_of(op: OperatingPoint, theta0: float, aid_conductance: float = 0.0) -> Engagement:
     """The :data:`Engagement` parameters of an operating point, the engine at rest at the
-    crank angle ``theta0`` [rad].
+    crank angle ``theta0`` [rad]; a start aid of conductance ``aid_conductance`` [S] across the
+    battery terminals makes the battery its Thevenin equivalent there, ``u0 / (1 + r_b g)``
+    behind ``r_b / (1 + r_b g)`` (its ``battery_voltage`` is then the terminal voltage, its
+    ``battery_chemical_J`` that of the equivalent source).
 
     Every value is the operating point's (the winding resistances at the ambient temperature,
     the motor's values at it); the ring gear has ``round(pinion_ratio x pinion teeth)``
@@ -632,6 +635,9 @@ def engagement_of(op: OperatingPoint, theta0: float) -> Engagement:
     phi_d0 = (2.0 * math.pi * pin["tooth_phase"] + z_r * theta0) / z_p - turn_face
     mass = referred_moving_mass(sol["plunger_mass"], sol["drive_mass"], sol["lever_ratio"])
     u0, r_internal, _, _ = battery_rest(op.parts["battery"])
+    if aid_conductance > 0.0:
+        scale = 1.0 / (1.0 + float(r_internal) * aid_conductance)
+        u0, r_internal = u0 * scale, r_internal * scale
     return Engagement(
         u0=float(u0),
         r_internal=float(r_internal),

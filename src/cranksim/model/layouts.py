@@ -150,8 +150,8 @@ TRACE_FIELDS = (
     Field(
         "ignition_integral",
         "-",
-        "Livengood-Wu integral of the motored gas from injection, smallest of the cylinders' "
-        "last cycles",
+        "Livengood-Wu integral of the gas from injection, smallest of the cylinders' last "
+        "cycles (a start: of the injected cycles, frozen at ignition)",
     ),
     Field("heat_release_rate", "W", "combustion heat release rate of all cylinders (a start)"),
 )
@@ -174,6 +174,7 @@ AUDIT_FIELDS = (
     Field("battery_polarisation_in_J", "J", "into the battery's RC branch (loss + stored)"),
     *(Field(f"engine_{g.name}_J", "J", g.description) for g in GROUP_FIELDS),
     Field("external_load_J", "J", "work done against the external load torque"),
+    Field("aid_J", "J", "start aid fed from the battery terminals (glow plugs, intake heater)"),
 )
 AUDIT_NAMES = field_names(AUDIT_FIELDS)
 

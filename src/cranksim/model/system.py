@@ -25,6 +25,7 @@ class System(NamedTuple):
     engine: Any  # CrankEngine | InertiaEngine | BenchBrake
     supply: Any  # NoTable | Table (measured terminal voltage [V])
     load: Any  # NoTable | Table (external load torque at the crank [N m])
+    ecu: Any  # NoEcu | SupplyEcu (a whole start: reset, reboot, injector drivers)
 
 
 def build_system(
@@ -43,6 +44,7 @@ def build_system(
     voltage table, which then replaces the battery model) and ``load`` are input tables;
     ``pinion_ratio`` replaces Ks (1 on a bench).
     """
+    from cranksim.model.ecu import NoEcu
     from cranksim.model.electrical import NoTable, StaticBattery
     from cranksim.model.engine import ENGINE
 
@@ -65,4 +67,5 @@ def build_system(
         engine=engine,
         supply=NoTable() if supply is None else supply,
         load=NoTable() if load is None else load,
+        ecu=NoEcu(),
     )

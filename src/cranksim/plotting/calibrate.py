@@ -55,6 +55,20 @@ def plot_calibration(calibration: Calibration, path: str | Path) -> Path:
                     )
                     ax.set_xlabel("Load torque at the output shaft [N m]")
                     ax.set_ylabel(unit)
+        elif ds["kind"] == "compression":
+            cyl = [p["cylinder"] for p in ds["points"]]
+            x = np.arange(len(cyl))
+            row[0].bar(x - 0.2, [p["measured_bar"] for p in ds["points"]], 0.4, color="0.6",
+                       label="measured (gauge)" if ds["gauge"] else "measured")  # fmt: skip
+            row[0].bar(x + 0.2, [p["model_bar"] for p in ds["points"]], 0.4, color="C3",
+                       label="fitted")  # fmt: skip
+            row[0].set_xticks(x, [f"cyl. {c}" for c in cyl])
+            row[0].set_ylabel("Peak pressure [bar]")
+            row[1].plot(cyl, [100 * p["relative_error"] for p in ds["points"]], "o", color="C3",
+                        label="fitted")  # fmt: skip
+            row[1].axhline(0.0, color="0.5", lw=0.8)
+            row[1].set_xlabel("Cylinder")
+            row[1].set_ylabel("Relative error [%]")
         else:
             meas, cur = ds["measured"], ds["curves"]
             for ax, q, unit in (

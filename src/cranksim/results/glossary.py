@@ -81,8 +81,9 @@ GLOSSARY: dict[str, Signal] = {
         "-",
         "ignition_integral",
         1.0,
-        "Livengood-Wu integral of the motored charge from injection to the end of the ignition "
-        "window, smallest of the cylinders' last cycles (>= 1: the injected fuel would ignite)",
+        "Livengood-Wu integral of the charge from injection to the end of the ignition "
+        "window, smallest of the cylinders' last cycles (>= 1: the injected fuel would ignite; "
+        "a start: of its injected cycles, frozen at ignition)",
     ),
     "blowby_fraction": Signal(
         "-", "blowby_fraction", 1.0, "Mass lost per cycle over trapped mass (last cycles)"
@@ -96,6 +97,15 @@ GLOSSARY: dict[str, Signal] = {
     "pull_in_current": Signal("A", "pull_in_current_A", 1.0, "Solenoid pull-in current"),
     "hold_in_current": Signal("A", "hold_in_current_A", 1.0, "Solenoid hold-in current"),
     "key": Signal("-", "key", 1.0, "Key (start relay) on: 1, released: 0"),
+    "aid_current": Signal(
+        "A", "aid_current_A", 1.0, "Battery current of the start aid (glow plugs, heater)"
+    ),
+    "glow_plug_temperature": Signal(
+        "K", "glow_plug_temperature_K", 1.0, "Glow-plug tip temperature (0: no glow plugs)"
+    ),
+    "ecu_running": Signal(
+        "-", "ecu_running", 1.0, "ECU running: 1, in reset or booting: 0 (from the battery voltage)"
+    ),
 }
 for _g in TORQUE_GROUPS:
     GLOSSARY[f"torque_{_g}"] = Signal(
@@ -131,4 +141,7 @@ CSV_ORDER = [
     "pinion_travel",
     "pull_in_current",
     "hold_in_current",
+    "aid_current",
+    "glow_plug_temperature",
+    "ecu_running",
 ]

@@ -287,6 +287,7 @@ def run_engagement(
     time_step: float | None = None,
     t_max: float = 0.5,
     record_every: int = 10,
+    aid_conductance: float = 0.0,
 ) -> EngagementResult:
     """Simulate key-on, pull-in and pinion engagement with the engine at rest at ``theta0``.
 
@@ -302,6 +303,8 @@ def run_engagement(
         Longest phase [s]; the status says what had not happened by then.
     record_every : int
         Every ``record_every``-th step is recorded (and the first and last).
+    aid_conductance : float
+        A start aid across the battery terminals [S] (glow plugs, an intake heater).
 
     Returns
     -------
@@ -323,7 +326,7 @@ def run_engagement(
     stride = int(record_every)
     if stride < 1:
         raise ValueError(f"record_every must be at least 1, not {record_every!r}")
-    eng = engagement_of(op, theta0)
+    eng = engagement_of(op, theta0, aid_conductance)
     n_max = max(1, int(math.ceil(t_max / h - 1e-9)))
     trace = np.zeros((n_max // stride + 2, len(ENGAGEMENT_TRACE_FIELDS)))
     audit = np.zeros(len(ENGAGEMENT_AUDIT_FIELDS))

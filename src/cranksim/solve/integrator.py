@@ -22,6 +22,7 @@ import math
 from cranksim.jit import compiled
 from cranksim.model.audit import accumulate, powers
 from cranksim.model.drivetrain import stage
+from cranksim.model.ecu import ecu_advance
 from cranksim.model.electrical import (
     battery_advance,
     battery_source,
@@ -330,8 +331,11 @@ def integrate(sys, src0, state, h, n_steps, stride, pinion_in, want_percyl, trac
             remaining = 0.0
         t = t0 + (step + 1) * h
         # slow battery states: exact response to the step-mean source current
-        i_s = 0.5 * (i_s0 + source_current(src, i))
+        i_s1 = source_current(src, i)
+        i_s = 0.5 * (i_s0 + i_s1)
         v1, soc = battery_advance(sys.battery, src, v1, soc, i_s, h)
+        # the ECU on the battery terminals (a start; nothing for a cranking run)
+        ecu_advance(sys.ecu, src.u0 - src.v1 - src.r_battery * i_s1, theta, t, h)
         if (
             not (
                 math.isfinite(i) and math.isfinite(wm) and math.isfinite(w) and math.isfinite(theta)

@@ -101,13 +101,16 @@ def battery_source(op: OperatingPoint, steady: bool = False) -> Any:
     r_battery = r_batt + (r1 if steady else 0.0)
     r_cable = op.values["cable"]["resistance"]
     g = op.values["solenoid"]["hold_in_conductance"]
-    return el.Source(u0, r_battery, r_cable, g, r1, 0.0, u_th, r_th)
+    return el.Source(u0, r_battery, r_cable, g, r1, 0.0, u_th, r_th, 0.0)
 
 
-def external_source(u: float, r_battery: float, r_cable: float, g_solenoid: float) -> Any:
-    """The Source of a voltage ``u`` [V] behind ``r_battery`` and ``r_cable`` [Ohm]."""
+def external_source(
+    u: float, r_battery: float, r_cable: float, g_solenoid: float, g_aux: float = 0.0
+) -> Any:
+    """The Source of a voltage ``u`` [V] behind ``r_battery`` and ``r_cable`` [Ohm] (a start
+    aid of conductance ``g_aux`` [S] across the battery terminals)."""
     return el.make_source(float(u), float(r_battery), float(r_cable), float(g_solenoid), 0.0,
-                          0.0, float(u))  # fmt: skip
+                          0.0, float(u), float(g_aux))  # fmt: skip
 
 
 OPEN_CONTACTS_RESISTANCE = 1.0e6  # [Ohm] the gap of the open main contacts
@@ -118,7 +121,14 @@ def open_source(src: Any) -> Any:
     cable (``OPEN_CONTACTS_RESISTANCE``, so the armature current decays to micro-amperes
     within a step) and the hold-in winding switched off."""
     return el.make_source(src.u0 - src.v1, src.r_battery, OPEN_CONTACTS_RESISTANCE, 0.0,
-                          src.r1, src.v1, src.u0)  # fmt: skip
+                          src.r1, src.v1, src.u0, src.g_aux)  # fmt: skip
+
+
+def with_aid(src: Any, g_aux: float) -> Any:
+    """``src`` with a start aid of conductance ``g_aux`` [S] across the battery terminals
+    (the cable, the hold-in winding and the battery's state unchanged)."""
+    return el.make_source(src.u0 - src.v1, src.r_battery, src.r_cable, src.g_solenoid, src.r1,
+                          src.v1, src.u0, float(g_aux))  # fmt: skip
 
 
 def new_state(theta0: float, state_of_charge: float, engaged: bool = True) -> np.ndarray:

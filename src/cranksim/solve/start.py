@@ -1,23 +1,27 @@
-"""The whole start, key-on to idle: pull-in and engagement, cranking, firing, run-up, idle.
+"""The whole start, key-on to idle: pre-glow, pull-in and engagement, cranking, firing, run-up.
 
 Phases, each a compiled integrator with the state handed on:
 
+0. **Pre-glow** (before key-on, :mod:`cranksim.model.start_aids`): a start aid heats on the
+   battery (glow plugs for the glow control's pre-glow time); the ECU runs.
 1. **Pull-in and engagement** (:func:`cranksim.solve.engagement.run_engagement`): the key
    energises both solenoid windings; the motor turns slowly through the pull-in winding;
    the plunger pushes the pinion to the ring gear (tooth-on-tooth abutment, engagement
    spring) and closes the main contacts. Ends when the contacts are closed and the pinion
-   is in mesh (``time_to_mesh_s``).
+   is in mesh (``time_to_mesh_s``). The aid loads the battery; the ECU sees its voltage.
 2. **Cranking and firing** (:mod:`cranksim.solve.integrator`, the cranking model of
    thesis 3.7 and 4.4 with the first-law cylinder gas): the clutch takes up the engine at
-   rest (an impact with angular momentum conserved); the governor injects the start
-   quantity at each cylinder's start of injection; a cylinder ignites when its Livengood-Wu
-   integral reaches 1 in the ignition window and then releases heat by a Wiebe function
-   (:class:`cranksim.model.cylinder_gas.WiebeFuel`); a cycle whose window closes unignited
-   is a misfire.
-3. **Key release and run-up**: the key is released when the crank speed reaches
-   ``start.key_release_speed`` or after ``start.max_cranking_time`` of cranking; the main
-   contacts open (the motor circuit is open: a 1 MOhm gap) and the pinion leaves the mesh
-   (the clutch cannot engage again). The plunger's return is not modelled.
+   rest (an impact with angular momentum conserved); the ECU (:mod:`cranksim.model.ecu`,
+   stepped with the battery voltage) injects the governor's quantity at each cylinder's
+   start of injection once synchronised; the spray evaporates and cools the charge; a
+   cylinder ignites when its Livengood-Wu integral reaches 1 in the ignition window and then
+   releases heat by a Wiebe function (:mod:`cranksim.model.fuel`); the chamber walls warm
+   (:mod:`cranksim.model.wall`); a cycle whose window closes unignited is a misfire.
+3. **Key release and run-up**: the driver releases the key by ``start.key_release`` (at a
+   speed, a delay after the first fire, or at a time), after ``start.max_cranking_time`` of
+   cranking in any case; the main contacts open (the motor circuit is open: a 1 MOhm gap)
+   and the pinion leaves the mesh (the clutch cannot engage again). The plunger's return is
+   not modelled.
 4. **Idle**: the start is complete (``started``) when, with the key released, the crank
    speed averaged over the last engine cycle (:func:`cycle_mean_speed`; the instantaneous
    speed of a rough-running engine swings by +-20 %) stays above
@@ -25,57 +29,70 @@ Phases, each a compiled integrator with the state handed on:
    ``time_to_idle_s`` is the time it entered that band. A start that fails ends
    ``time_after_release`` after the key is released, with the physical reason.
 
-Times are from key-on. The energy audit of the cranking phases is that of
-:func:`cranksim.model.audit.energy_audit` with the fuel's released heat added as a source
-(``fuel_heat_released_J``) beside the battery; the pull-in phase has its own closed audit
-(``engagement_energy_audit``).
+The cranking phases advance in pieces of :data:`CHUNK_TIME`; between pieces the aid's thermal
+state is advanced and its conductance on the battery set for the next piece. Times are from
+key-on. The energy audits: :mod:`cranksim.solve.start_result`.
 """
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
 from cranksim.errors import SimulationError
-from cranksim.model.audit import energy_audit
+from cranksim.model.ecu import ecu_over_history, start_ecu
 from cranksim.model.operating import OperatingPoint, operating_point
-from cranksim.model.start_aids import start_gas
+from cranksim.model.start_aids import NoAid, make_aid, start_gas
 from cranksim.model.system import build_system
 from cranksim.params.loader import LoadedParameters, apply_overrides, load_params
 from cranksim.results.result import Result
 from cranksim.results.summary import cycle_mean_speed
-from cranksim.solve.chain import trace_signals
 from cranksim.solve.engagement import EngagementResult, run_engagement
-from cranksim.solve.setup import Run, battery_source, check_run, new_state, open_source, signals_of
-from cranksim.units import ZERO_CELSIUS_K, rad_s_to_rpm
+from cranksim.solve.setup import (
+    Run,
+    battery_source,
+    check_run,
+    new_state,
+    open_source,
+    signals_of,
+    with_aid,
+)
+from cranksim.solve.start_result import (
+    REASON_COMPRESSION,
+    REASON_NO_FUEL,
+    REASON_NO_MESH,
+    REASON_NO_PULL_IN,
+    REASON_NOT_DRIVEN,
+    REASON_RUN_UP,
+    REASON_SPEED,
+    REASON_WEAK_SOLENOID,
+    ecu_reset_reason,
+    engagement_rows,
+    load_test_voltage,
+    start_result,
+)
+from cranksim.units import ZERO_CELSIUS_K
 
-CHUNK_TIME = 0.01  # [s] pieces after the key release (the idle band is checked per row)
-REASON_NO_PULL_IN = "solenoid did not pull in: battery voltage collapsed"
-REASON_NO_MESH = "pinion did not mesh"
-REASON_SPEED = "cranking speed too low"
-REASON_COMPRESSION = "compression temperature too low"
-REASON_RUN_UP = "fires but does not run up to idle"
-REASON_NO_FUEL = "no fuel injected"
-REASON_WEAK_SOLENOID = "solenoid did not pull in: magnetic pull below the return spring"
+__all__ = [
+    "CHUNK_TIME",
+    "REASON_COMPRESSION",
+    "REASON_NOT_DRIVEN",
+    "REASON_NO_FUEL",
+    "REASON_NO_MESH",
+    "REASON_NO_PULL_IN",
+    "REASON_RUN_UP",
+    "REASON_SPEED",
+    "REASON_WEAK_SOLENOID",
+    "ZERO_CELSIUS_K",
+    "load_test_voltage",
+    "simulate_start",
+]
 
-
-# minimum voltage of a good 12 V battery after 15 s at half its cold-cranking current, by
-# temperature (Kia/Hyundai service load test, e.g. lemon-manuals.org.ua Kia Amanti 2004 and
-# 2007 "Load Test"; the common 9.6 V at 21 C of the BCI test): ([degC], [V])
-LOAD_TEST_12V = ((-18.0, 8.5), (-12.0, 8.7), (-7.0, 8.9), (-1.0, 9.1), (4.0, 9.3),
-                 (10.0, 9.4), (16.0, 9.5), (20.0, 9.6))  # fmt: skip
-
-
-def load_test_voltage(temperature: float, u0_rated: float) -> float:
-    """The load-test minimum [V] of a good battery at ``temperature`` [K]
-    (:data:`LOAD_TEST_12V`, held beyond its ends), for a 12 V battery or, when the rated
-    open-circuit voltage ``u0_rated`` [V] is above 18 V, a 24 V one (twice the value)."""
-    t_c, u = zip(*LOAD_TEST_12V, strict=True)
-    scale = 2.0 if u0_rated > 18.0 else 1.0
-    return scale * float(np.interp(temperature - ZERO_CELSIUS_K, t_c, u))
+CHUNK_TIME = 0.01  # [s] pieces of the cranking phases (the aid's update, the idle band)
+#: columns the start appends to the integrator's trace rows, in this order
+EXTRA_COLUMNS = ("key", "aid_current", "glow_plug_temperature")
 
 
 @dataclass
@@ -102,6 +119,7 @@ def simulate_start(
     time_step: float | None = None,
     record_every: int = 10,
     check_range: bool = True,
+    chunk_time: float = CHUNK_TIME,
 ) -> Result:
     """Simulate a whole start from key-on to idle (or to the failed start's end).
 
@@ -126,15 +144,19 @@ def simulate_start(
         10th of its own steps).
     check_range : bool
         Refuse temperatures outside the validity range -30..+90 C (default).
+    chunk_time : float
+        Length of the pieces [s] between which the aid's thermal state is advanced (a
+        multiple of ``record_every`` steps; default :data:`CHUNK_TIME`).
 
     Returns
     -------
     Result
         Signals from key-on (SI; the cranking trace plus ``plunger_travel``,
-        ``pull_in_current``, ``hold_in_current``, ``pinion_travel``, ``key``), and a summary
-        with ``started``, ``reason``, ``time_to_mesh_s``, ``time_to_first_fire_s``,
+        ``pull_in_current``, ``hold_in_current``, ``pinion_travel``, ``key``,
+        ``aid_current``, ``glow_plug_temperature``, ``ecu_running``), and a summary with
+        ``started``, ``reason``, ``time_to_mesh_s``, ``time_to_first_fire_s``,
         ``time_to_idle_s``, ``misfires``, ``fires``, ``peak_current_A``,
-        ``min_battery_voltage_V``, the energy audits and the engagement details.
+        ``min_battery_voltage_V``, the aid, the ECU, the energy audits and the engagement.
 
     Examples
     --------
@@ -148,23 +170,34 @@ def simulate_start(
     if int(record_every) < 1:
         raise SimulationError(f"record_every {record_every!r}: must be an integer >= 1")
     st = op.params.start
-    engaged = run_engagement(op, theta0, time_step=st.engagement_time_step)
-    pre = _engagement_rows(engaged, op, theta0)
+    stride = int(record_every)
+    chunk = max(stride, int(round(float(chunk_time) / h)) // stride * stride)
+    helper = make_aid(op)
+    rest = battery_source(op)
+    u_key = helper.pre_glow(rest.u0 - rest.v1, rest.r_battery)
+    helper.g = helper.conductance(u_key)
+    engaged = run_engagement(
+        op, theta0, time_step=st.engagement_time_step, aid_conductance=helper.g
+    )
+    pre = engagement_rows(engaged, op, theta0, helper)
     if engaged.status != "engaged":
         reason = _engagement_failure(engaged, op)
-        return _result(loaded, op, pre, None, engaged, None, _Progress(), reason, h, theta0)
-    run = _cranking_run(op, engaged, theta0, h)
+        return start_result(loaded, op, pre, None, engaged, None, _Progress(), reason, h,
+                            theta0, helper)  # fmt: skip
+    u_eng = pre["battery_voltage"]
+    helper.advance(float(np.mean(u_eng)), 0.0, engaged.time, engaged.time, True)
+    run = _cranking_run(op, engaged, theta0, h, helper, u_key)
+    ecu_over_history(run.system.ecu, pre["time"], u_eng, theta0)
     prog = _Progress()
-    stride = int(record_every)
-    chunk = max(stride, int(round(CHUNK_TIME / h)) // stride * stride)
     pieces: list[np.ndarray] = []
-    arc = _crank_until_release(run, prog, pieces, st, engaged.time, chunk, stride)
-    _run_up(run, prog, pieces, st, engaged.time, chunk, stride, h)
+    arc = _crank_until_release(run, prog, pieces, st, engaged.time, chunk, stride, helper)
+    _run_up(run, prog, pieces, st, engaged.time, chunk, stride, h, helper)
     crank = np.vstack(pieces)
     gas = run.system.engine.gas.state
     prog.t_first_fire = _first_fire_time(crank, gas)
-    reason = None if prog.t_idle is not None else _reason(crank, prog, st, gas)
-    return _result(loaded, op, pre, crank, engaged, run, prog, reason, h, theta0, arc)
+    reason = None if prog.t_idle is not None else _reason(crank, prog, st, run)
+    return start_result(loaded, op, pre, crank, engaged, run, prog, reason, h, theta0, helper,
+                        arc)  # fmt: skip
 
 
 def _prepare(
@@ -219,41 +252,74 @@ def _engagement_failure(engaged: EngagementResult, op: OperatingPoint) -> str:
     return REASON_WEAK_SOLENOID if weak else REASON_NO_PULL_IN
 
 
-def _cranking_run(op: OperatingPoint, engaged: EngagementResult, theta0: float, h: float) -> Run:
-    """The run of the cranking phases: the system with the fuel of the start, the state
-    handed on by the engagement phase (time, current, motor speed; clutch open)."""
+def _cranking_run(
+    op: OperatingPoint, engaged: EngagementResult, theta0: float, h: float, aid: NoAid,
+    u_key: float,
+) -> Run:  # fmt: skip
+    """The run of the cranking phases: the system with the fuel, wall and ECU of the start,
+    the aid on the battery, the state handed on by the engagement phase (time, current,
+    motor speed; clutch open)."""
     system = build_system(op, theta0)
     engine = system.engine
-    system = system._replace(engine=engine._replace(gas=start_gas(op, engine.gas, theta0)))
+    gas = start_gas(op, engine.gas, theta0, aid, u_key)
+    system = system._replace(engine=engine._replace(gas=gas), ecu=start_ecu(op, gas.fuel.ecu))
     state = new_state(theta0, op.state_of_charge, engaged=False)
     state[0]["time"] = engaged.time
     state[0]["current"] = engaged.current
     state[0]["motor_speed"] = engaged.motor_speed
-    return Run(system, battery_source(op), state, h, len(system.engine.phases))
+    return Run(system, with_aid(battery_source(op), aid.g), state, h, len(engine.phases))
 
 
-def _keep(pieces: list[np.ndarray], trace: np.ndarray, key: float, prog: _Progress,
-          st: Any) -> None:  # fmt: skip
-    """Append a recorded piece (with its key column), the first row of a later piece being
-    the last of the one before; watch the idle band."""
+def _keep(pieces: list[np.ndarray], trace: np.ndarray, key: float, prog: _Progress, st: Any,
+          aid: NoAid) -> None:  # fmt: skip
+    """Append a recorded piece (with the :data:`EXTRA_COLUMNS`: the key, the aid's battery
+    current at each row's battery voltage, its plug temperature), the first row of a later
+    piece being the last of the one before; watch the idle band."""
     rows = trace[1:] if pieces else trace
-    pieces.append(np.column_stack([rows, np.full(len(rows), key)]))
+    u_b = signals_of(rows)["battery_voltage"]
+    n = len(rows)
+    pieces.append(np.column_stack([rows, np.full(n, key), aid.g * u_b,
+                                   np.full(n, aid.plug_temperature)]))  # fmt: skip
     _watch(rows, prog, st)
 
 
+def _after_piece(run: Run, aid: NoAid, trace: np.ndarray, key_on: bool) -> None:
+    """Advance the aid over a piece at its mean battery voltage and crank speed, and set its
+    conductance on the battery, its plug and intake temperatures for the next piece."""
+    if type(aid) is NoAid:  # nothing to advance
+        return
+    sig = signals_of(trace)
+    t = sig["time"]
+    dt = float(t[-1] - t[0])
+    if dt <= 0.0:
+        return
+    u_mean = float(np.trapezoid(sig["battery_voltage"], t)) / dt
+    w_mean = float(np.trapezoid(sig["crank_speed"], t)) / dt
+    aid.advance(u_mean, w_mean, dt, float(t[-1]), key_on)
+    aid.g = aid.conductance(float(sig["battery_voltage"][-1]))
+    run.source = with_aid(run.source, aid.g)
+    engine = run.system.engine
+    gas = engine.gas
+    gas = gas._replace(fuel=gas.fuel._replace(plug_temperature=float(aid.plug_temperature)),
+                       intake_temperature=float(aid.intake_temperature))  # fmt: skip
+    run.system = run.system._replace(engine=engine._replace(gas=gas))
+
+
 def _crank_until_release(
-    run: Run, prog: _Progress, pieces: list, st: Any, t_crank: float, chunk: int, stride: int
-) -> float:
+    run: Run, prog: _Progress, pieces: list, st: Any, t_crank: float, chunk: int, stride: int,
+    aid: NoAid,
+) -> float:  # fmt: skip
     """Crank until the key release condition, to the step; then open the contacts. Returns
     the armature's magnetic energy the opening contacts spend in the arc [J]."""
     while prog.key_on:
-        trace, before = _advance_until(run, chunk, stride, True, _release_row(st, t_crank))
+        release = _release_row(st, t_crank, prog, run)
+        trace, before = _advance_until(run, chunk, stride, True, release)
         hit = before is not None
         if hit and stride > 1:  # resolve the last recorded interval step by step
-            _keep(pieces, trace[:-1], 1.0, prog, st)
+            _keep(pieces, trace[:-1], 1.0, prog, st, aid)
             _restore(run, before)
-            trace, _ = _advance_until(run, stride, 1, True, _release_row(st, t_crank))
-        _keep(pieces, trace, 1.0, prog, st)
+            trace, _ = _advance_until(run, stride, 1, True, release)
+        _keep(pieces, trace, 1.0, prog, st, aid)
         if hit:
             s = run.state[0]
             prog.key_on = False
@@ -263,13 +329,15 @@ def _crank_until_release(
             # into the arc (the current is zero from here)
             arc = 0.5 * float(run.system.motor.inductance) * float(s["current"]) ** 2
             s["current"] = 0.0
+            _after_piece(run, aid, trace, False)
             return arc
+        _after_piece(run, aid, trace, True)
     return 0.0
 
 
 def _run_up(
     run: Run, prog: _Progress, pieces: list, st: Any, t_engaged: float, chunk: int,
-    stride: int, h: float,
+    stride: int, h: float, aid: NoAid,
 ) -> None:  # fmt: skip
     """With the key released: run until the idle hold is complete, or until
     ``time_after_release`` has passed without the engine in the idle band."""
@@ -281,12 +349,18 @@ def _run_up(
         left = int(round((t_end - t) / h)) if t < t_end - 0.5 * h else chunk
         n = max(1, min(chunk, left))
         trace, _ = _advance_until(run, n, stride, False, _idle_row(prog, st))
-        _keep(pieces, trace, 0.0, prog, st)
+        _keep(pieces, trace, 0.0, prog, st, aid)
         t = float(run.state[0]["time"])
         if prog.t_idle is not None or t >= t_engaged + t_cap:
             break
         if t >= t_end - 0.5 * h and prog.t_band is None:  # not in the idle band: failed
             break
+        _after_piece(run, aid, trace, False)
+
+
+def _time_at_angle(times: np.ndarray, angles: np.ndarray, theta: float) -> float:
+    """The time [s] at which the recorded crank angle reached ``theta`` [rad]."""
+    return float(np.interp(theta, np.maximum.accumulate(angles), times))
 
 
 def _first_fire_time(crank: np.ndarray, gas: np.ndarray) -> float | None:
@@ -295,22 +369,22 @@ def _first_fire_time(crank: np.ndarray, gas: np.ndarray) -> float | None:
     fired = gas["fires"] > 0.0
     if not fired.any():
         return None
-    theta_fire = float(gas["first_ignition_theta"][fired].min())
-    sig = signals_of(crank[:, :-1])
-    mono = np.maximum.accumulate(sig["crank_angle"])
-    return float(np.interp(theta_fire, mono, sig["time"]))
+    sig = signals_of(crank[:, : -len(EXTRA_COLUMNS)])
+    theta = float(gas["first_ignition_theta"][fired].min())
+    return _time_at_angle(sig["time"], sig["crank_angle"], theta)
 
 
 def _snapshot(run: Run) -> tuple:
     """Everything a piece of the run changes (to go back to it)."""
     gas = run.system.engine.gas.state
-    return (run.state.copy(), gas.copy(), run.audit.copy(), run.info.copy(), run._stage,
-            run._stage_inputs)  # fmt: skip
+    return (run.state.copy(), gas.copy(), run.audit.copy(), run.info.copy(),
+            run.system.ecu.state.copy(), run._stage, run._stage_inputs)  # fmt: skip
 
 
 def _restore(run: Run, saved: tuple) -> None:
     run.state[:], run.system.engine.gas.state[:], run.audit[:], run.info[:] = saved[:4]
-    run._stage, run._stage_inputs = saved[4], saved[5]
+    run.system.ecu.state[:] = saved[4]
+    run._stage, run._stage_inputs = saved[5], saved[6]
 
 
 def _advance_until(
@@ -333,15 +407,29 @@ def _advance_until(
     return np.vstack([head, tail[1:]]), before
 
 
-def _release_row(st: Any, t_crank: float) -> Any:
-    """The first row of a trace at the key release condition (None if none)."""
+def _release_row(st: Any, t_crank: float, prog: _Progress, run: Run) -> Any:
+    """The first row of a trace at which the driver releases the key (``start.key_release``:
+    at the release speed, the release delay after the first fire, or the release time from
+    key-on; after ``max_cranking_time`` of cranking in any case), None if none."""
 
     def first(trace: np.ndarray) -> int | None:
         sig = signals_of(trace)
-        hit = np.nonzero(
-            (sig["crank_speed"][1:] >= st.key_release_speed)
-            | (sig["time"][1:] - t_crank >= st.max_cranking_time - 1e-9)
-        )[0]
+        t = sig["time"][1:]
+        due = t - t_crank >= st.max_cranking_time - 1e-9
+        if st.key_release == "speed":
+            due |= sig["crank_speed"][1:] >= st.key_release_speed
+        elif st.key_release == "time":
+            due |= t >= st.key_release_time - 1e-9
+        else:  # first_fire: the first ignition's time from the gas, on the recorded axis
+            gas = run.system.engine.gas.state
+            fired = gas["fires"] > 0.0
+            if fired.any():
+                theta = float(gas["first_ignition_theta"][fired].min())
+                times = np.concatenate([prog.times, t])
+                angles = np.concatenate([prog.angles, sig["crank_angle"][1:]])
+                t_fire = _time_at_angle(times, angles, theta)
+                due |= t >= t_fire + st.key_release_delay - 1e-9
+        hit = np.nonzero(due)[0]
         return int(hit[0]) + 1 if len(hit) else None
 
     return first
@@ -391,181 +479,23 @@ def _watch(rows: np.ndarray, prog: _Progress, st: Any) -> None:
         prog.t_idle = t_band
 
 
-def _reason(crank: np.ndarray, prog: _Progress, st: Any, gas: np.ndarray) -> str:
-    """Why a start failed, from what the cranking did."""
+def _reason(crank: np.ndarray, prog: _Progress, st: Any, run: Run) -> str:
+    """Why a start failed, from what the cranking did: an ECU reset that cost the start (the
+    ECU still down at the end, or it never injected), injectors the ECU could not drive (no
+    fuel injected), then the engine's own reasons."""
+    gas = run.system.engine.gas.state
+    ecu = run.system.ecu
+    e = ecu.state[0]
+    injected = float(gas["fuel_injected"].sum()) > 0.0
+    if e["resets"] > 0 and (e["running"] < 0.5 or not injected):
+        return ecu_reset_reason(ecu.reset_voltage, float(e["first_reset_time"]))
     if prog.t_first_fire is not None:
         return REASON_RUN_UP
-    if float(gas["fuel_injected"].sum()) <= 0.0:
-        return REASON_NO_FUEL
-    sig = signals_of(crank[:, :-1])
-    cranking = crank[:, -1] > 0.5
+    if not injected:
+        return REASON_NOT_DRIVEN if e["not_driven"] > 0 else REASON_NO_FUEL
+    sig = signals_of(crank[:, : -len(EXTRA_COLUMNS)])
+    cranking = crank[:, -len(EXTRA_COLUMNS)] > 0.5
     w = sig["crank_speed"][cranking]
     if len(w) == 0 or float(np.mean(w)) < st.min_cranking_speed:
         return REASON_SPEED
     return REASON_COMPRESSION
-
-
-def _engagement_rows(eng: EngagementResult, op: OperatingPoint, theta0: float) -> dict:
-    """The pull-in phase as start signals (engine at rest, starter voltage at the motor)."""
-    s = eng.signals
-    m = op.parts["motor"]
-    kt0 = op.values["starter"]["kt_no_load"]
-    n = len(s["time"])
-    zero = np.zeros(n)
-    return {
-        "time": s["time"],
-        "crank_angle": np.full(n, theta0),
-        "crank_speed": zero,
-        "motor_speed": s["motor_speed"],
-        "current": s["motor_current"],
-        "battery_voltage": s["battery_voltage"],
-        # the motor terminal (45): its resistance and back-emf (the pull-in phase's model)
-        "starter_voltage": (m.ra + m.r_brush + m.r_stray) * s["motor_current"]
-        + kt0 * s["motor_speed"],
-        "plunger_travel": s["plunger_travel"],
-        "pull_in_current": s["pull_in_current"],
-        "hold_in_current": s["hold_in_current"],
-        "pinion_travel": s["pinion_travel"],
-        "key": np.ones(n),
-    }
-
-
-def _signals(pre: dict, crank: np.ndarray | None, op: OperatingPoint) -> dict[str, np.ndarray]:
-    """Pull-in rows, then the cranking rows (the pull-in's own columns continued)."""
-    if crank is None:
-        return dict(pre)
-    sig = trace_signals(crank[:, :-1], with_load=False, with_gas=True, with_fuel=True)
-    key = crank[:, -1]
-    sol = op.params.solenoid
-    sig.update(
-        plunger_travel=key * sol.plunger_travel,
-        pull_in_current=np.zeros(len(key)),  # shorted by the closed contacts
-        hold_in_current=key * op.values["solenoid"]["hold_in_conductance"] * sig["starter_voltage"],
-        pinion_travel=key * sol.lever_ratio * sol.plunger_travel,
-        key=key,
-    )
-    n = len(pre["time"])  # the engine is at rest during the pull-in: its columns are 0
-    return {k: np.concatenate([pre.get(k, np.zeros(n)), v]) for k, v in sig.items()}
-
-
-def _result(
-    loaded: LoadedParameters,
-    op: OperatingPoint,
-    pre: dict,
-    crank: np.ndarray | None,
-    engaged: EngagementResult,
-    run: Run | None,
-    prog: _Progress,
-    reason: str | None,
-    h: float,
-    theta0: float,
-    arc: float = 0.0,
-) -> Result:
-    signals = _signals(pre, crank, op)
-    st = op.params.start
-    started = prog.t_idle is not None
-    summary: dict[str, Any] = {
-        "temperature_C": op.temperature - ZERO_CELSIUS_K,
-        "oil_temperature_C": op.oil_temperature - ZERO_CELSIUS_K,
-        "aid": st.aid,
-        "started": started,
-        "reason": reason,
-        "time_to_mesh_s": engaged.time if engaged.status == "engaged" else None,
-        "time_to_first_fire_s": prog.t_first_fire,
-        "time_to_idle_s": prog.t_idle,
-        "key_release_s": prog.t_release,
-        "peak_current_A": float(np.max(signals["current"])),
-        "min_battery_voltage_V": float(np.min(signals["battery_voltage"])),
-        "idle_speed_rpm": rad_s_to_rpm(st.idle_speed),
-        "end_time_s": float(signals["time"][-1]),
-        "end_crank_speed_rpm": rad_s_to_rpm(float(signals["crank_speed"][-1])),
-        "end_cycle_mean_speed_rpm": _end_cycle_speed_rpm(signals),
-        "time_step_s": h,
-        "initial_crank_angle_deg": math.degrees(theta0),
-        # an event that did not happen is None (JSON null), never NaN
-        "engagement": {
-            k: None if isinstance(v, float) and not math.isfinite(v) else v
-            for k, v in engaged.summary.items()
-            if k != "energy_audit"
-        },
-        "engagement_energy_audit": engaged.summary.get("energy_audit", {}),
-    }
-    if crank is not None and run is not None:
-        key = crank[:, -1] > 0.5
-        w = signals_of(crank[:, :-1])["crank_speed"][key]
-        summary["mean_cranking_speed_rpm"] = rad_s_to_rpm(float(np.mean(w))) if len(w) else 0.0
-        gas = run.system.engine.gas
-        g = gas.state
-        summary["fires"] = int(g["fires"].sum())
-        summary["misfires"] = int(g["misfires"].sum())
-        summary["fuel_injected_g"] = float(g["fuel_injected"].sum()) * 1e3
-        summary["plug_temperature_K"] = float(gas.fuel.plug_temperature)
-        summary["intake_temperature_K"] = float(gas.intake_temperature)
-        info = run.info[0]
-        audit = energy_audit(
-            run.audit,
-            info["clutch_engagement_J"],
-            *run.stored_energies(),
-            gas_breakdown={
-                "wall_heat_J": float(g["wall_heat"].sum()),
-                "blowby_enthalpy_J": float(g["blowby_enthalpy"].sum()),
-            },
-        )
-        m = run.system.motor
-        handed = (
-            0.5 * float(m.inductance) * engaged.current**2
-            + 0.5 * float(m.inertia) * engaged.motor_speed**2
-        )
-        summary["energy_audit"] = _with_fuel(audit, float(g["fuel_heat"].sum()), arc, handed)
-        summary["clutch_engagements"] = int(info["engagements"])
-    else:
-        summary.update(fires=0, misfires=0, fuel_injected_g=0.0, mean_cranking_speed_rpm=0.0)
-    if op.warnings:
-        summary["warnings"] = list(op.warnings)
-    used = loaded.to_dict()
-    used["conditions"]["temperature"] = op.temperature
-    used["conditions"]["oil_temperature"] = op.oil_temperature
-    used["conditions"]["initial_crank_angle"] = theta0
-    used["start"]["time_step"] = h
-    return Result(signals=signals, summary=summary, parameters=used)
-
-
-def _end_cycle_speed_rpm(signals: dict[str, np.ndarray]) -> float:
-    """The crank speed averaged over the last engine cycle of the run [rpm] (0 before one
-    cycle was turned)."""
-    t, theta = signals["time"], signals["crank_angle"]
-    w = cycle_mean_speed(t, theta, len(t) - 1)
-    return rad_s_to_rpm(float(w[-1])) if np.isfinite(w[-1]) else 0.0
-
-
-def _with_fuel(
-    audit: dict[str, Any], fuel_heat: float, arc: float, handed: float
-) -> dict[str, Any]:
-    """The cranking audit with the fuel's released heat as a second source.
-
-    The mechanical balance (battery chemical energy = losses + work on the gas + stored)
-    is the one :func:`energy_audit` closed; burning fuel makes the work on the gas
-    (``engine_compression_J``) negative by the indicated work the gas did on the pistons.
-    Here the fuel heat enters as a source and the gas's side is split into what the first-law
-    gas model accounted (wall heat, blow-by enthalpy) and the rest, the energy that left with
-    the exhaust at EVO plus the change of the gas's own energy (a remainder by definition,
-    so the closure error is that of the mechanical balance). ``arc`` [J] is the armature's
-    magnetic energy when the key opened the main contacts, spent in the contact arc;
-    ``handed`` [J] the armature's magnetic and the motor's kinetic energy at the start of
-    cranking (from the engagement phase: large after a tooth-on-tooth abutment, when the
-    motor spins free before it meshes), a further source.
-    """
-    out = dict(audit)
-    out["engagement_handover_J"] = handed
-    out["main_contacts_arc_J"] = arc
-    out["closure_error_J"] = audit["closure_error_J"] + handed - arc
-    chem = audit["battery_chemical_J"]
-    out["closure_error_fraction"] = abs(out["closure_error_J"]) / abs(chem) if chem else 0.0
-    work_on_gas = audit["engine_compression_J"]
-    wall = audit.get("of_which_gas_wall_heat_J", 0.0)
-    blowby = audit.get("of_which_gas_blowby_enthalpy_J", 0.0)
-    out["fuel_heat_released_J"] = fuel_heat
-    out["indicated_work_of_gas_J"] = -work_on_gas
-    out["gas_exhaust_and_stored_J"] = fuel_heat + work_on_gas - wall - blowby
-    out["sources_J"] = audit["battery_chemical_J"] + fuel_heat + handed
-    return out

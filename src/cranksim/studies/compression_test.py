@@ -110,3 +110,72 @@ def compression_test(
         peak_pressure_Pa=[float(p) for p in peaks],
         blowby_fraction=r.summary.get("blowby_fraction"),
     )
+
+
+#: [s] step of the constant-speed drive (0.25 deg at 400 rpm)
+MOTORED_TIME_STEP = 1.0e-4
+
+
+def gauge_compression_ratio(engine: Any, dead_volume: float) -> float:
+    """The compression ratio of a cylinder with a gauge's ``dead_volume`` [m^3] added to its
+    clearance: ``(V_s + V_c + V_d) / (V_c + V_d)``."""
+    from cranksim.physics.volumes import clearance_volume, displacement_volume
+
+    r = 0.5 * engine.stroke
+    geometry = (engine.bore, r, engine.rod_length, engine.pin_offset)
+    v_s = float(displacement_volume(*geometry))
+    v_c = float(clearance_volume(*geometry, engine.compression_ratio))
+    return (v_s + v_c + dead_volume) / (v_c + dead_volume)
+
+
+def motored_peak_pressures(
+    params: LoadedParameters | str,
+    temperature: float,
+    crank_speed: float,
+    *,
+    dead_volume: float = 0.0,
+    oil_temperature: float | None = None,
+    cycles: int = 4,
+    time_step: float = MOTORED_TIME_STEP,
+    check_range: bool = True,
+) -> list[float]:
+    """Each cylinder's highest pressure [Pa] with the engine driven at ``crank_speed``
+    [rad/s] at ``temperature`` [K] (oil and walls at ``oil_temperature``, default the same),
+    a gauge's ``dead_volume`` [m^3] added to every cylinder's clearance, over the last of
+    ``cycles`` engine cycles (the first ones settle the gas from rest).
+
+    The cylinder gas is the set's (``models.cylinder_gas = "first_law"``: heat transfer,
+    blow-by, crevice; :mod:`cranksim.model.motored`), with no starter or battery: the speed
+    is the reading's.
+
+    Examples
+    --------
+    >>> p = motored_peak_pressures("ned-r78m45", 293.15, 26.18, cycles=3)  # 250 rpm
+    >>> 20e5 < min(p) <= max(p) < 45e5
+    True
+    """
+    from cranksim.model.engine import ENGINE
+    from cranksim.model.motored import motored_peak_pressures as drive
+    from cranksim.model.operating import operating_point
+    from cranksim.params.loader import apply_overrides
+
+    loaded = load_params(params) if isinstance(params, str) else params
+    p = loaded.params
+    if p.engine is None or p.models.cylinder_gas != "first_law":
+        raise ParameterError(
+            "a compression reading needs models.cylinder_gas = 'first_law' (heat transfer and "
+            f"blow-by); {loaded.origin} has {p.models.cylinder_gas!r}"
+        )
+    if not (crank_speed > 0.0 and cycles >= 2):
+        raise SimulationError(f"crank speed {crank_speed!r} rad/s and {cycles!r} cycles: "
+                              "a positive speed and at least 2 cycles")  # fmt: skip
+    if dead_volume > 0.0:
+        ratio = gauge_compression_ratio(p.engine, dead_volume)
+        loaded = apply_overrides(loaded, {"engine.compression_ratio": ratio})
+    op = operating_point(loaded, temperature, oil_temperature, check_range=check_range)
+    eng = ENGINE.resolve("crank_angle", op, 0.0)
+    cycle_steps = int(round(4.0 * np.pi / (crank_speed * time_step)))
+    peaks = np.zeros(len(eng.phases))
+    drive(eng, 0.0, float(crank_speed), float(time_step), cycles * cycle_steps,
+          (cycles - 1) * cycle_steps, peaks)  # fmt: skip
+    return [float(x) for x in peaks]

@@ -5,7 +5,10 @@ with ``scipy.optimize.least_squares`` (trust-region reflective, bounded) to
 :class:`CharacteristicData`, a steady-state starter characteristic table in the format of
 ``cranksim/data/thesis_starter_characteristic.csv`` (read by :func:`read_characteristic`,
 :mod:`cranksim.io.characteristic`), and/or :class:`TraceData`, measured cranking traces
-(read by :func:`read_trace`, which uses :func:`cranksim.io.measurement.read_measurement`).
+(read by :func:`read_trace`, which uses :func:`cranksim.io.measurement.read_measurement`),
+and/or :class:`CompressionReading`, a workshop compression reading (read by
+:func:`read_compression_reading`: the heat transfer and the ring-pack leak from the gauge's
+peak pressure, :mod:`~cranksim.studies.calibrate.compression`).
 
 The package: :mod:`~cranksim.studies.calibrate.data` (what is fitted, and to what),
 :mod:`~cranksim.studies.calibrate.residuals` (the residuals each data kind gives, and how
@@ -22,6 +25,11 @@ from cranksim.io.characteristic import (
     CharacteristicPoint,
     is_characteristic_file,
     read_characteristic,
+)
+from cranksim.io.compression_reading import (
+    CompressionReading,
+    is_compression_file,
+    read_compression_reading,
 )
 from cranksim.studies.calibrate.data import (
     CHAR_QUANTITIES,
@@ -62,6 +70,7 @@ __all__ = [
     "Calibration",
     "CharacteristicData",
     "CharacteristicPoint",
+    "CompressionReading",
     "FitSpec",
     "FittedParameter",
     "TraceData",
@@ -69,7 +78,9 @@ __all__ = [
     "calibrated_toml",
     "calibration_document",
     "is_characteristic_file",
+    "is_compression_file",
     "read_characteristic",
+    "read_compression_reading",
     "read_trace",
     "write_calibrated",
 ]

@@ -38,7 +38,9 @@ import numpy as np
 
 from cranksim.errors import CranksimError, ParameterError, SimulationError
 from cranksim.io.characteristic import CharacteristicData
+from cranksim.io.compression_reading import CompressionReading
 from cranksim.params.loader import LoadedParameters, apply_overrides
+from cranksim.studies.calibrate.compression import CompressionBlock
 from cranksim.studies.calibrate.data import FitSpec, TraceData, _Param, _resolve_fits
 from cranksim.studies.calibrate.residuals import _CharBlock, _TraceBlock
 from cranksim.studies.calibrate.result import Calibration, FittedParameter
@@ -215,12 +217,14 @@ def _fitted(params: list[_Param], x: np.ndarray, sigma: np.ndarray, active: np.n
 def _blocks(base, data, force: bool) -> list:
     if not data:
         raise CranksimError("no data to fit to (--against FILE)")
-    blocks: list[_CharBlock | _TraceBlock] = []
+    blocks: list[_CharBlock | _TraceBlock | CompressionBlock] = []
     for d in data:
         if isinstance(d, CharacteristicData):
             blocks.append(_CharBlock(d, force))
         elif isinstance(d, TraceData):
             blocks.append(_TraceBlock(d, base, force))
+        elif isinstance(d, CompressionReading):
+            blocks.append(CompressionBlock(d, force))
         else:
             raise TypeError(f"cannot fit to {type(d).__name__}")
     return blocks
@@ -229,7 +233,7 @@ def _blocks(base, data, force: bool) -> list:
 def calibrate(
     base: LoadedParameters,
     fits: Sequence[FitSpec | str],
-    data: Sequence[CharacteristicData | TraceData],
+    data: Sequence[CharacteristicData | TraceData | CompressionReading],
     *,
     force: bool = False,
     diff_step: float = 1e-3,
@@ -248,8 +252,9 @@ def calibrate(
     fits : sequence of FitSpec or str
         Parameters to fit (``"section.key"`` or ``"section.key:lo:hi"``); the bounds default
         to the schema's and must contain the initial value.
-    data : sequence of CharacteristicData or TraceData
-        What to fit to (see :mod:`cranksim.studies.calibrate.residuals`).
+    data : sequence of CharacteristicData, TraceData or CompressionReading
+        What to fit to (see :mod:`cranksim.studies.calibrate.residuals` and
+        :mod:`cranksim.studies.calibrate.compression`).
     force : bool
         Accept data at temperatures outside the model's validity range -30..+90 C.
     diff_step : float
