@@ -581,3 +581,41 @@ def test_injectors_not_driven_is_its_own_reason():
     assert s["started"] is False and s["reason"] == "injectors not driven"
     assert s["ecu"]["resets"] == 0 and s["ecu"]["injections_not_driven"] > 0
     assert s["fuel_injected_g"] == 0.0
+
+
+# ---------------------------------------------------------------- the chamber walls, the spray
+def test_the_walls_warm_by_no_more_than_the_heat_they_took(warm):
+    # each cylinder's node (C, G per area over the TDC area A) ends above the soak and below
+    # what all the heat the gas gave it could raise it to, C A dT <= Q (some leaks to the
+    # deep metal). Measured at +20 C: +2.6 to +4.6 K after 17 fires.
+    from cranksim.model.wall import lumped_wall
+
+    op = operating_point(load_params(SET), C0 + 20.0)
+    wall = lumped_wall(op)
+    g = warm.gas.state
+    rise = g["wall_temperature"] - wall.deep_temperature
+    assert np.all(rise > 0.0)
+    assert np.all(wall.heat_capacity * wall.area * rise <= g["wall_heat"])
+    assert warm.summary["wall_temperature_end_K"] == pytest.approx(list(g["wall_temperature"]))
+
+
+def test_the_spray_takes_heat_and_the_audit_books_it(warm):
+    # every injected kilogram (all of it evaporates) took e(T) from the charge: the liquid's
+    # sensible heat + the latent heat - R_v T_s + the vapour's heating to the gas (section
+    # 8), between e at the evaporation temperature and e at 2000 K (droplets still
+    # evaporating in burning gas). The audit's remainder (exhaust and stored) is what the
+    # fuel heat leaves after the work, the walls, the blow-by and the spray.
+    # Measured: 404.5 J for 0.358 g, 1.13 MJ/kg.
+    from cranksim.physics.evaporation import evaporation_energy
+
+    st = load_params(SET).params.start
+    args = (C0 + 20.0, st.fuel_evaporation_temperature, st.fuel_density / 999.0,
+            st.fuel_vapour_cv, st.fuel_vapour_gas_constant)  # fmt: skip
+    low = float(evaporation_energy(st.fuel_evaporation_temperature, *args))
+    high = float(evaporation_energy(2000.0, *args))
+    a = warm.summary["energy_audit"]
+    injected = warm.summary["fuel_injected_g"] * 1e-3
+    assert low * injected < a["of_which_gas_evaporation_J"] < high * injected
+    rest = (a["fuel_heat_released_J"] - a["indicated_work_of_gas_J"] - a["of_which_gas_wall_heat_J"]
+            - a["of_which_gas_blowby_enthalpy_J"] - a["of_which_gas_evaporation_J"])  # fmt: skip
+    assert a["gas_exhaust_and_stored_J"] == pytest.approx(rest, rel=1e-12)

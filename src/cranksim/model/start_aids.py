@@ -155,8 +155,8 @@ class GlowPlugs(NoAid):
         return self.key_on_voltage_V
 
     def advance(self, u_battery: float, speed: float, dt: float, t: float, key_on: bool) -> None:
-        """Over a piece of ``dt`` [s] ending at ``t`` [s] at the mean battery voltage and crank
-        speed [V, rad/s]: the tip temperature, then the glow control's phase for the next
+        """Over a piece of ``dt`` [s] ending at ``t`` [s] at the RMS battery voltage and mean
+        crank speed [V, rad/s]: the tip temperature, then the glow control's phase for the next
         piece (starter heating while the key is on until the engine first runs above
         ``glow_off_speed``, after-glow for ``after_glow_time`` once it has run above
         ``after_glow_speed``)."""

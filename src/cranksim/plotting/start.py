@@ -35,6 +35,11 @@ def start_figure(result: Result, path: str | Path) -> Path:
     (the solenoid's on its own axis), the start aid on the battery, the voltages with the
     ECU's supply levels, the heat release and the ignition integral (one logarithmic scale
     in every run)."""
+    return _save(start_figure_object(result), path)
+
+
+def start_figure_object(result: Result):
+    """The matplotlib Figure of :func:`start_figure` (its axes in panel order)."""
     s, summary = result.signals, result.summary
     t = s["time"]
     fig = _figure(figsize=(8.5, 13.0), layout="constrained")
@@ -55,7 +60,7 @@ def start_figure(result: Result, path: str | Path) -> Path:
     ax.set_ylabel("heat release [kW]")
     _ignition_panel(axes[5], s.get("ignition_integral", zero), t)
     axes[5].set_xlabel("time from key-on [s]")
-    return _save(fig, path)
+    return fig
 
 
 def _speed_panel(ax, result: Result, t: np.ndarray) -> None:

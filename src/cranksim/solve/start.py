@@ -36,6 +36,7 @@ key-on. The energy audits: :mod:`cranksim.solve.start_result`.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -284,8 +285,9 @@ def _keep(pieces: list[np.ndarray], trace: np.ndarray, key: float, prog: _Progre
 
 
 def _after_piece(run: Run, aid: NoAid, trace: np.ndarray, key_on: bool) -> None:
-    """Advance the aid over a piece at its mean battery voltage and crank speed, and set its
-    conductance on the battery, its plug and intake temperatures for the next piece."""
+    """Advance the aid over a piece at its RMS battery voltage (a resistor's power is
+    ``U^2 / R``) and mean crank speed, and set its conductance on the battery, its plug and
+    intake temperatures for the next piece."""
     if type(aid) is NoAid:  # nothing to advance
         return
     sig = signals_of(trace)
@@ -293,9 +295,9 @@ def _after_piece(run: Run, aid: NoAid, trace: np.ndarray, key_on: bool) -> None:
     dt = float(t[-1] - t[0])
     if dt <= 0.0:
         return
-    u_mean = float(np.trapezoid(sig["battery_voltage"], t)) / dt
+    u_rms = math.sqrt(float(np.trapezoid(sig["battery_voltage"] ** 2, t)) / dt)
     w_mean = float(np.trapezoid(sig["crank_speed"], t)) / dt
-    aid.advance(u_mean, w_mean, dt, float(t[-1]), key_on)
+    aid.advance(u_rms, w_mean, dt, float(t[-1]), key_on)
     aid.g = aid.conductance(float(sig["battery_voltage"][-1]))
     run.source = with_aid(run.source, aid.g)
     engine = run.system.engine
