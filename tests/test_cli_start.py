@@ -1,8 +1,9 @@
 """The whole start on the command line: ``start``, ``limit --criterion start``,
 ``sweep --start``, run in-process through ``main([...])`` as in tests/test_cli.py.
 
-A start at +20 C takes about 0.1 s once compiled; one that never fires cranks 10 s of
-simulated time (about 0.5 s), so the ranges below keep few of those.
+A start at +20 C takes about 0.05 s once compiled; a start that fires but does not run up
+(+10..+15 C unaided) about 0.1 s; one that never fires cranks 10 s of simulated time (about
+0.5 s), so the ranges below avoid the cold.
 """
 
 from __future__ import annotations
@@ -101,31 +102,31 @@ def test_start_trace_as_parquet(capsys, tmp_path):
 def test_limit_criterion_start_finds_the_limit(capsys, tmp_path):
     out = tmp_path / "limit"
     code, stdout, err = run(
-        capsys, "limit", "--criterion", "start", "--t-low", "-2", "--t-high", "0", "--out",
+        capsys, "limit", "--criterion", "start", "--t-low", "8", "--t-high", "10", "--out",
         str(out),
     )  # fmt: skip
     assert code == 0, err
     doc = json.loads((out / "limit.json").read_text())
     assert doc["command"] == "limit" and doc["criterion"] == "start"
     assert doc["status"] == "found" and doc["aid"] == "none"
-    assert -2.0 < doc["temperature_C"] <= 0.0  # the default set's limit is -0.94 C
+    assert 8.0 < doc["temperature_C"] <= 10.0  # the default set's limit is +8.25 C
     lines = stdout.splitlines()
-    assert lines[0] == doc["message"] and lines[0].startswith("start limit -")
+    assert lines[0] == doc["message"] and lines[0].startswith("start limit +")
     assert len(lines) == 1 + len(doc["points"])  # the message, one line per evaluated point
     by_t = {p["temperature_C"]: p for p in doc["points"]}
-    assert by_t[0.0]["started"] and not by_t[-2.0]["started"]
+    assert by_t[10.0]["started"] and not by_t[8.0]["started"]
     assert f"{doc['temperature_C']:+7.2f} C  started   idle after" in stdout
-    assert f"{-2.0:+7.2f} C  no start  {by_t[-2.0]['reason']}" in stdout
+    assert f"{8.0:+7.2f} C  no start  {by_t[8.0]['reason']}" in stdout
     # --json: the same document on stdout
-    assert run_json(capsys, "limit", "--criterion", "start", "--aid", "none", "--t-low", "-2",
-                    "--t-high", "0") == doc  # fmt: skip
+    assert run_json(capsys, "limit", "--criterion", "start", "--aid", "none", "--t-low", "8",
+                    "--t-high", "10") == doc  # fmt: skip
 
 
 # ---------------------------------------------------------------- sweep --start
 def test_sweep_start_adds_the_start_columns(capsys, tmp_path):
     out = tmp_path / "sweep"
     doc = run_json(
-        capsys, "sweep", "--temperature", "-10,20", "--start", "--workers", "0", "--duration",
+        capsys, "sweep", "--temperature", "0,20", "--start", "--workers", "0", "--duration",
         "1", "--no-progress", "--out", str(out),
     )  # fmt: skip
     cold, warm = doc["rows"]
@@ -139,12 +140,12 @@ def test_sweep_start_adds_the_start_columns(capsys, tmp_path):
     assert cols[-7:] == [*START_COLUMNS, "status", "error"]
     assert (out / "sweep_start.png").read_bytes()[:8] == PNG
     code, text, err = run(
-        capsys, "sweep", "--temperature", "-10,20", "--start", "--workers", "0", "--duration",
+        capsys, "sweep", "--temperature", "0,20", "--start", "--workers", "0", "--duration",
         "1", "--no-progress",
     )  # fmt: skip
     assert code == 0, err
     assert "started  idle [s]  fire [s]  misfires" in text
-    assert "no start (compression temperature too low): -10 C" in text
+    assert "no start (compression temperature too low): 0 C" in text
 
 
 def test_start_cases_on_dask_match_in_process():

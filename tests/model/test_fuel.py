@@ -13,8 +13,6 @@ of Burcat's polynomials and ``e`` of :func:`cranksim.physics.evaporation.evapora
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 import pytest
 from scipy.optimize import brentq
@@ -34,6 +32,7 @@ from cranksim.physics.heat_transfer import air_conductivity
 from cranksim.physics.thermo import R_AIR, cp_air, gamma_air, u_air
 
 CLOSED = {"models.heat_transfer": "none", "engine.blowby_area": 0.0, "engine.crevice_volume": 0.0}
+WALLS = {"models.heat_transfer": "hohenberg"}  # the charge loses heat to the walls
 C_START = 4.5  # [rad] cycle angle after IVC (3.60) and before the start of injection (6.1)
 
 
@@ -59,7 +58,7 @@ def _charge(t1: float = 650.0, m: float = 0.62e-3, fuel: float | None = None, **
     s["gamma0"], s["k_theta"] = float(gamma_air(t1)), 0.0
     s["trapped"], s["air"], s["lost"] = m, m, 0.0
     s["fuel"], s["ignition_angle"] = m_f, -1.0
-    s["droplet"], s["droplet_d0sq"], s["vapour"], s["evaporation_log"] = 1.0, smd**2, 0.0, 0.0
+    s["droplet"], s["droplet_d0sq"], s["vapour"], s["dry_temperature"] = 1.0, smd**2, 0.0, t1
     return eng, m, m_f
 
 
@@ -95,12 +94,12 @@ def test_a_closed_charge_cools_as_the_first_law_done_by_hand_says():
 
 
 def test_the_delay_sees_the_charge_without_the_evaporation():
-    # d ln(T_without / T) = q_evap / (m cv T) = -dT / T at constant volume, so the delay's
-    # temperature T exp(lambda) is the charge's before the spray evaporated (1e-4)
+    # the charge without the spray, integrated beside the real one from the start of
+    # injection, stays at 650 K in a closed adiabatic constant volume; the delay sees it
     eng, _, _ = _charge()
     _run(eng, 0.05)
     s = eng.gas.state[0]
-    assert s["temperature"] * math.exp(s["evaporation_log"]) == pytest.approx(650.0, rel=1e-4)
+    assert s["dry_temperature"] == pytest.approx(650.0, rel=1e-6)
     p_d, t_d = cg.delay_state(eng.gas.fuel, s, s["p0"], s["temperature"])
     p1 = s["mass"] * R_AIR * 650.0 / s["v0"]
     assert t_d == pytest.approx(650.0, rel=1e-4) and p_d == pytest.approx(p1, rel=1e-4)
@@ -110,6 +109,22 @@ def test_the_delay_sees_the_charge_without_the_evaporation():
     s0 = eng0.gas.state[0]
     _, t0 = cg.delay_state(eng0.gas.fuel, s0, s0["p0"], s0["temperature"])
     assert t0 == s0["temperature"] < 600.0
+
+
+def test_the_dry_charge_is_the_charge_without_the_spray_with_wall_heat():
+    # with heat transfer the cooled charge loses less heat to the walls than the charge
+    # without the spray would: the delay must see that charge, not the cooled one scaled
+    # back. Against a run with start.evaporation = 'none' (the real charge without any
+    # spray): within 0.05 K after 20 ms, against a cooling of about 90 K (the same equations;
+    # the mass is the real charge's)
+    wet, _, _ = _charge(**WALLS)
+    dry, _, _ = _charge(**WALLS, **{"start.evaporation": "none"})
+    _run(wet, 0.02)
+    _run(dry, 0.02)
+    s, s_dry = wet.gas.state[0], dry.gas.state[0]
+    assert s_dry["temperature"] < 650.0 - 1.0  # it lost heat to the walls
+    assert s["dry_temperature"] == pytest.approx(s_dry["temperature"], abs=0.05)
+    assert s["temperature"] < s_dry["temperature"] - 50.0
 
 
 def test_the_droplets_follow_the_d2_law():

@@ -483,7 +483,7 @@ def test_glow_plug_current_lowers_the_cranking_voltage_by_ohms_law(cold_plugs, m
     # voltage is lower with the plugs by between the two Ohm's-law limits of their mean
     # current I: r_b R_s / (r_b + R_s) I (the motor's current free to follow, R_s = cable +
     # motor + the hold-in winding across it) and r_b I (the starter's current held).
-    # Measured: 0.166 V for 31 A; limits 0.092 and 0.223 V.
+    # Measured: 0.260 V for 49.1 A; limits 0.146 and 0.332 V.
     from cranksim.model.start_aids import GlowPlugs
 
     s = cold_plugs.summary

@@ -37,6 +37,7 @@ from cranksim.model.fuel import (
     spray_energy,
     spray_evaporation,
     spray_start,
+    tracks_dry_charge,
 )
 from cranksim.model.gas_closures import heat_coefficient, ignition_delay
 from cranksim.model.layouts import Field
@@ -124,8 +125,8 @@ GAS_STATE_FIELDS = (
     Field("droplet_d0sq", "m^2", "initial droplet diameter squared (Sauter mean) this cycle"),
     Field("vapour", "kg", "fuel evaporated this cycle"),
     Field("evaporation_heat", "J", "heat the charge gave the evaporating fuel, cumulative"),
-    Field("evaporation_log", "-", "ln of the temperature without over with this cycle's "
-          "evaporative cooling"),
+    Field("dry_temperature", "K", "the charge without the spray, from the start of "
+          "injection to ignition (0: not tracked)"),
     Field("wall_temperature", "K", "chamber wall temperature the gas sees"),
 )  # fmt: skip
 GAS_STATE_DTYPE = np.dtype([(f.name, np.float64) for f in GAS_STATE_FIELDS])
@@ -280,12 +281,25 @@ def _trap(gas, eng, s, theta_b, th_b):
     s.heat_rate = 0.0
     s.droplet = 0.0
     s.vapour = 0.0
-    s.evaporation_log = 0.0
+    s.dry_temperature = 0.0
     s.p0 = s.mass * R_AIR * s.temperature / v_b
     s.v0 = v_b
     s.theta0 = theta_b
     s.gamma0 = gamma_air(s.temperature)
     s.k_theta = 0.0
+
+
+@jit
+def _dry_step(gas, eng, k, s, m, m_p, th_a, th_b, w_a, w_b, t_w, h_w, dt):
+    """Heun's step of the charge without the spray (its temperature ``s.dry_temperature``;
+    the real charge's mass, its own heat-transfer coefficient and leak, no evaporation's
+    sink, no vapour): what the ignition delay of a correlation measured with sprays sees."""
+    t_d = s.dry_temperature
+    h, mdot = _exchange(gas, eng, k, m, t_d, th_a, w_a)
+    _, d1, _, _, _ = _rates(gas, eng, m, t_d, th_a, w_a, h, mdot, 0.0, 0.0, t_w, h_w)
+    _, d2, _, _, _ = _rates(gas, eng, m_p, t_d + dt * d1, th_b, w_b, h, mdot, 0.0, 0.0, t_w,
+                            h_w)  # fmt: skip
+    s.dry_temperature = t_d + 0.5 * dt * (d1 + d2)
 
 
 @jit
@@ -352,6 +366,7 @@ def _first_law_advance(gas, eng, theta_a, w_a, theta_b, w_b, dt):
             s.fuel_injected += s.fuel
             s.ignition_integral = 0.0
             s.vapour = 0.0
+            s.dry_temperature = t_gas if s.fuel > 0.0 else 0.0
             spray_start(gas.fuel, s, m, s.v0)
         t_w, h_w = wall_surface(gas.wall, gas, s)
         delay_a = delay_state(gas.fuel, s, s.p0, t_gas)
@@ -363,12 +378,12 @@ def _first_law_advance(gas, eng, theta_a, w_a, theta_b, w_b, dt):
         mdot_v = (mv_b - mv_a) / dt if dt > 0.0 else 0.0
         e1, cv_v = spray_energy(gas.fuel, t_gas)
         qe1 = mdot_v * e1
-        dm1, dt1, q1, u1, cv1 = _rates(gas, eng, m, t_gas, th_a, w_a, h, mdot, qf1 - qe1,
+        dm1, dt1, q1, u1, _ = _rates(gas, eng, m, t_gas, th_a, w_a, h, mdot, qf1 - qe1,
                                        mv_a * cv_v / m, t_w, h_w)  # fmt: skip
         m_p, t_p = m + dt * dm1, t_gas + dt * dt1
         e2, _ = spray_energy(gas.fuel, t_p)
         qe2 = mdot_v * e2
-        dm2, dt2, q2, u2, cv2 = _rates(gas, eng, m_p, t_p, th_b, w_b, h, mdot, qf2 - qe2,
+        dm2, dt2, q2, u2, _ = _rates(gas, eng, m_p, t_p, th_b, w_b, h, mdot, qf2 - qe2,
                                        mv_b * cv_v / m_p, t_w, h_w)  # fmt: skip
         s.mass = m + 0.5 * dt * (dm1 + dm2)
         s.temperature = t_gas + 0.5 * dt * (dt1 + dt2)
@@ -376,8 +391,9 @@ def _first_law_advance(gas, eng, theta_a, w_a, theta_b, w_b, dt):
         s.wall_heat -= 0.5 * dt * (q1 + q2)
         s.fuel_heat += 0.5 * dt * (qf1 + qf2)
         s.evaporation_heat += 0.5 * dt * (qe1 + qe2)
-        # d ln(T_without / T) / dt = q_evap / (m cv T): the cooling this cycle's spray caused
-        s.evaporation_log += 0.5 * dt * (qe1 / (m * cv1 * t_gas) + qe2 / (m_p * cv2 * t_p))
+        if (tracks_dry_charge(gas.fuel) and s.dry_temperature > 0.0 and s.ignition_angle < 0.0
+                and c_a < gas.ignition_end):  # fmt: skip
+            _dry_step(gas, eng, k, s, m, m_p, th_a, th_b, w_a, w_b, t_w, h_w, dt)
         s.heat_rate = qf2
         # enthalpy carried out (h = u + R T), or in from the crankcase at wall temperature
         h1 = u1 + R_AIR * t_gas if mdot >= 0.0 else h_w

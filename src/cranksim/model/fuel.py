@@ -7,8 +7,8 @@ control unit runs, has synchronised and can drive the injectors (its state recor
 with :mod:`cranksim.model.ecu`); the spray's evaporation by the d^2 law of the Sauter-mean
 droplet, which takes the liquid's sensible heat, the latent heat and the vapour's heating
 from the charge (:mod:`cranksim.physics.evaporation`); Livengood-Wu ignition at the bulk (or
-glow-plug film) temperature, with the share ``delay_includes_evaporation`` of the
-evaporative cooling added back (the correlations were measured with sprays, docs/start.md);
+glow-plug film) temperature moved the share ``delay_includes_evaporation`` of the way to the
+charge without the spray (the correlations were measured with sprays, docs/start.md);
 Wiebe heat release limited by the trapped air.
 """
 
@@ -86,8 +86,16 @@ def spray_energy(fuel, temperature):
 @FUEL.function
 def delay_state(fuel, s, pressure, temperature):
     """(pressure [Pa], temperature [K]) at which the ignition delay is evaluated: the bulk
-    state with the share ``delay_includes_evaporation`` of the evaporative cooling of this
-    cycle (``s.evaporation_log``) added back."""
+    state moved the share ``delay_includes_evaporation`` of the way to the same charge
+    without the spray (``s.dry_temperature``, the cylinder's charge from the start of
+    injection integrated without the evaporation's sink; the same mass and volume, so the
+    pressure in proportion)."""
+
+
+@FUEL.function
+def tracks_dry_charge(fuel):
+    """Whether the gas integrates the charge without the spray beside the real one (the
+    spray evaporates and the delay may see the charge without it)."""
 
 
 @FUEL.function
@@ -231,8 +239,20 @@ def _bulk_delay_state(fuel, s, pressure, temperature):
 
 @compiled
 def _spray_delay_state(fuel, s, pressure, temperature):
-    f = math.exp(fuel.delay_includes_evaporation * s.evaporation_log)
-    return pressure * f, temperature * f  # the same mass and volume at T f: p f
+    if s.dry_temperature <= 0.0:  # before the start of injection: no spray yet
+        return pressure, temperature
+    t = temperature + fuel.delay_includes_evaporation * (s.dry_temperature - temperature)
+    return pressure * t / temperature, t  # the same mass and volume at t
+
+
+@compiled
+def _no_dry_charge(fuel):
+    return False
+
+
+@compiled
+def _dry_charge(fuel):
+    return True
 
 
 @compiled
@@ -268,7 +288,7 @@ FUEL.variant(
      combustion_heat_rate: _no_heat_rate, spray_start: _no_spray_start,
      spray_evaporation: _no_evaporation, spray_energy: _no_spray_energy,
      delay_state: _bulk_delay_state, counts_for_ignition: _every_cycle,
-     smallest_ignition: _smallest_of_all},
+     smallest_ignition: _smallest_of_all, tracks_dry_charge: _no_dry_charge},
     description="motored: no injection",
 )  # fmt: skip
 _WIEBE = {
@@ -276,7 +296,7 @@ _WIEBE = {
     combustion_heat_rate: _wiebe_heat_rate, spray_start: _sauter_spray,
     spray_evaporation: _d2_evaporation, spray_energy: _spray_energy,
     delay_state: _spray_delay_state, counts_for_ignition: _injected_cycle,
-    smallest_ignition: _smallest_of_injected,
+    smallest_ignition: _smallest_of_injected, tracks_dry_charge: _dry_charge,
 }  # fmt: skip
 FUEL.variant(
     "wiebe", WiebeFuel, _WIEBE,
@@ -286,7 +306,8 @@ FUEL.variant(
 FUEL.variant(
     "wiebe_dry", WiebeDryFuel,
     {**_WIEBE, spray_start: _no_spray_start, spray_evaporation: _no_evaporation,
-     spray_energy: _no_spray_energy, delay_state: _bulk_delay_state},
+     spray_energy: _no_spray_energy, delay_state: _bulk_delay_state,
+     tracks_dry_charge: _no_dry_charge},
     description="as wiebe, without the spray's evaporation (start.evaporation = 'none')",
 )  # fmt: skip
 FUEL.check()

@@ -188,13 +188,18 @@ def start_section(data: ReportData) -> str:
         a = AID_TEXT[aid]
         head += [f"{a}: outcome", f"{a}: to idle [s]", f"{a}: first fire [s]", f"{a}: misfires"]
     pst = data.params.params.start
+    glow = (
+        "the pre-glow of the glow control's table over the soak temperature"
+        if pst.pre_glow_time is None
+        else f"{pst.pre_glow_time:g} s pre-glow"
+    )
     return (
         f'<div class="limit"><p>{"<br>".join(_e(x) for x in _start_lines(by, grid))}</p></div>'
         "<p>Whole starts from key-on (<code>cranksim start</code>): solenoid pull-in and "
         "pinion engagement, cranking, ignition (Livengood-Wu integral) and Wiebe combustion "
         "per cylinder, key release, run-up to idle under the governor. Cold-soaked (oil and "
         f"walls at the ambient temperature), unaided and with glow plugs ("
-        f"{_e(f'{pst.pre_glow_time:g}')} s pre-glow). A start is complete when the crank "
+        f"{_e(glow)}). A start is complete when the crank "
         f"speed averaged over an engine cycle stays above "
         f"{_e(f'{100 * (1 - pst.idle_tolerance):g}')} % of idle for "
         f"{_e(f'{pst.idle_hold_time:g}')} s; the times are from key-on. Between grid points "
