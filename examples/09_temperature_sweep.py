@@ -14,8 +14,9 @@ every point (``sweep_start.png``). Writes ``sweep.csv``, ``sweep.json`` and the 
 ``OUTPUT_FOLDER/sweep``.
 
 Run it yourself: ``python examples/09_temperature_sweep.py [OUTPUT_FOLDER]``; the same sweep
-from the command line is ``cranksim sweep --temperature=-30:20:10
---vary battery.r_internal_ref=0.003,0.005 --min-speed 150 --duration 3 --out OUTPUT_FOLDER/sweep``.
+from the command line is ``cranksim sweep --temperatures=-30:20:10
+--vary battery.r_internal_ref=0.003,0.005 --min-speed 150 --duration 3 --out OUTPUT_FOLDER/sweep
+--plot``.
 """
 
 import sys
@@ -23,7 +24,8 @@ import tempfile
 from pathlib import Path
 
 from cranksim.params.loader import load_params
-from cranksim.studies.sweep import sweep
+from cranksim.plotting.sweep import plot_sweep
+from cranksim.studies.sweep import sweep, sweep_figure_data
 
 out = Path(sys.argv[1]) if len(sys.argv) > 1 else Path(tempfile.mkdtemp(prefix="cranksim-"))
 
@@ -34,16 +36,18 @@ out = Path(sys.argv[1]) if len(sys.argv) > 1 else Path(tempfile.mkdtemp(prefix="
 # one worker per core). 3 s of simulated time per point: the mean cranking speed over the
 # settled window moves by less than 1 rpm from 3 s to 10 s (at -30, -10 and +20 C).
 
+base = load_params("ned-r78m45")
 df = sweep(
-    load_params("ned-r78m45"),
+    base,
     [-30.0, -20.0, -10.0, 0.0, 10.0, 20.0],  # [degC]
     {"battery.r_internal_ref": [0.003, 0.005]},  # [Ohm] at the reference temperature
     out_dir=out / "sweep",
-    plot=True,
-    min_speed_rpm=150.0,
     workers=0,
     duration=3.0,
 )
+# the figures: the study returns data, plotting draws it (the starter's torque at the
+# crank at 150 rpm beside the engine's drag gives the limit where they cross)
+plot_sweep(sweep_figure_data(df, base, min_speed_rpm=150.0), out / "sweep")
 columns = ["battery.r_internal_ref", "temperature_C", "mean_crank_speed_rpm"]
 columns += ["peak_current_A", "min_battery_voltage_V", "mean_drag_torque_Nm"]
 print(df[columns].to_string(index=False, float_format="{:.4g}".format))

@@ -206,7 +206,7 @@ def _rows(page: _Page) -> list[list[str]]:
 
 
 def test_parameter_reference_lists_every_field(site):
-    from cranksim.params import schema
+    from cranksim.params import fields, schema
 
     page = parse(site / "_generated" / "parameters.html")
     rows = _rows(page)
@@ -242,7 +242,7 @@ def test_parameter_reference_lists_every_field(site):
     assert n >= 120  # every field of every section (127 in the schema of issue 14)
     # spot checks against the schema's literal values (params/schema.py)
     battery = {r[0]: r for r in by_section["battery"]}
-    assert battery["u0_ref"][2:5] == ["V", "[0, 1000]", f"6 .. 30 ({schema.BATTERIES})"]
+    assert battery["u0_ref"][2:5] == ["V", "[0, 1000]", f"6 .. 30 ({fields.BATTERIES})"]
     assert battery["u0_ref"][5] == "required"
     assert battery["capacity"][5] == "80"
     starter = {r[0]: r for r in by_section["starter"]}
@@ -346,7 +346,7 @@ def test_getting_started_has_the_readme_commands(site):
 def test_start_page_describes_every_start_parameter():
     """docs/start.md names every field of [solenoid], [pinion] and [start], and the index
     links it (the page is written by hand; this keeps it in step with the schema)."""
-    from cranksim.params import schema
+    from cranksim.params import fields, schema
 
     text = (ROOT / "docs" / "start.md").read_text("utf-8")
     for section in ("solenoid", "pinion", "start"):
