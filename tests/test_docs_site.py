@@ -346,7 +346,7 @@ def test_getting_started_has_the_readme_commands(site):
 def test_start_page_describes_every_start_parameter():
     """docs/start.md names every field of [solenoid], [pinion] and [start], and the index
     links it (the page is written by hand; this keeps it in step with the schema)."""
-    from cranksim.params import fields, schema
+    from cranksim.params import schema
 
     text = (ROOT / "docs" / "start.md").read_text("utf-8")
     for section in ("solenoid", "pinion", "start"):

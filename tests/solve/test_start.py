@@ -369,7 +369,7 @@ def test_cold_unaided_start_fails_on_compression_temperature():
     # -20 C without a start aid: the charge does not reach the ignition temperature; every
     # injection misfires. Measured: 0 fires, 82 misfires, 4.108 g injected, mean cranking
     # speed 203 rpm, key released after 10.01 s of cranking.
-    r = simulate_start(SET, C0 - 20.0)
+    r = simulate_start(SET, C0 - 20.0, early_exit=False)  # the whole 10 s of cranking
     s = r.summary
     st = load_params(SET).params.start
     n_cyl = load_params(SET).params.engine.cylinders

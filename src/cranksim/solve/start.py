@@ -60,6 +60,12 @@ from cranksim.solve.setup import (
     signals_of,
     with_aid,
 )
+from cranksim.solve.start_exits import (
+    EXIT_NO_FIRE,
+    EXIT_RUN_DOWN,
+    no_fire_in_sight,
+    running_down,
+)
 from cranksim.solve.start_result import (
     REASON_COMPRESSION,
     REASON_NO_FUEL,
@@ -108,6 +114,13 @@ class _Progress:
     t_first_fire: float | None = None
     times: np.ndarray = field(default_factory=lambda: np.zeros(0))
     angles: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    #: the early exit taken (:mod:`cranksim.solve.start_exits`), None when the run went on
+    early_exit: str | None = None
+    #: while cranking: (crank angle [rad], largest ignition integral, fuel injected [kg])
+    ignition: list = field(default_factory=list)
+    #: key released: the rows' times [s] and engine-cycle mean speeds [rad/s]
+    run_times: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    run_speeds: np.ndarray = field(default_factory=lambda: np.zeros(0))
 
 
 def simulate_start(
@@ -121,6 +134,7 @@ def simulate_start(
     record_every: int = 10,
     check_range: bool = True,
     chunk_time: float = CHUNK_TIME,
+    early_exit: bool = True,
 ) -> Result:
     """Simulate a whole start from key-on to idle (or to the failed start's end).
 
@@ -148,6 +162,11 @@ def simulate_start(
     chunk_time : float
         Length of the pieces [s] between which the aid's thermal state is advanced (a
         multiple of ``record_every`` steps; default :data:`CHUNK_TIME`).
+    early_exit : bool
+        Stop a start whose failure is decided (:mod:`cranksim.solve.start_exits`: no
+        ignition in sight while cranking, running down below idle after the key release);
+        the outcome is that of the whole run (default). False: every start runs to the
+        cranking time limit and ``time_after_release``.
 
     Returns
     -------
@@ -191,8 +210,10 @@ def simulate_start(
     ecu_over_history(run.system.ecu, pre["time"], u_eng, theta0)
     prog = _Progress()
     pieces: list[np.ndarray] = []
-    arc = _crank_until_release(run, prog, pieces, st, engaged.time, chunk, stride, helper)
-    _run_up(run, prog, pieces, st, engaged.time, chunk, stride, h, helper)
+    arc = _crank_until_release(run, prog, pieces, st, engaged.time, chunk, stride, helper,
+                               early_exit)  # fmt: skip
+    if prog.early_exit is None:
+        _run_up(run, prog, pieces, st, engaged.time, chunk, stride, h, helper, early_exit)
     crank = np.vstack(pieces)
     gas = run.system.engine.gas.state
     prog.t_first_fire = _first_fire_time(crank, gas)
@@ -309,10 +330,11 @@ def _after_piece(run: Run, aid: NoAid, trace: np.ndarray, key_on: bool) -> None:
 
 def _crank_until_release(
     run: Run, prog: _Progress, pieces: list, st: Any, t_crank: float, chunk: int, stride: int,
-    aid: NoAid,
+    aid: NoAid, early_exit: bool = False,
 ) -> float:  # fmt: skip
-    """Crank until the key release condition, to the step; then open the contacts. Returns
-    the armature's magnetic energy the opening contacts spend in the arc [J]."""
+    """Crank until the key release condition, to the step (or, with ``early_exit``, until no
+    ignition is in sight); then open the contacts. Returns the armature's magnetic energy
+    the opening contacts spend in the arc [J]."""
     while prog.key_on:
         release = _release_row(st, t_crank, prog, run)
         trace, before = _advance_until(run, chunk, stride, True, release)
@@ -322,6 +344,9 @@ def _crank_until_release(
             _restore(run, before)
             trace, _ = _advance_until(run, stride, 1, True, release)
         _keep(pieces, trace, 1.0, prog, st, aid)
+        if not hit and early_exit and _no_fire_in_sight(run, prog, st, t_crank, trace):
+            prog.early_exit = EXIT_NO_FIRE
+            hit = True
         if hit:
             s = run.state[0]
             prog.key_on = False
@@ -339,10 +364,11 @@ def _crank_until_release(
 
 def _run_up(
     run: Run, prog: _Progress, pieces: list, st: Any, t_engaged: float, chunk: int,
-    stride: int, h: float, aid: NoAid,
+    stride: int, h: float, aid: NoAid, early_exit: bool = False,
 ) -> None:  # fmt: skip
     """With the key released: run until the idle hold is complete, or until
-    ``time_after_release`` has passed without the engine in the idle band."""
+    ``time_after_release`` has passed without the engine in the idle band (or, with
+    ``early_exit``, until it runs down below idle)."""
     assert prog.t_release is not None
     t_cap = st.max_cranking_time + st.time_after_release + 1.0
     t_end = prog.t_release + st.time_after_release  # a start not in the idle band stops here
@@ -356,6 +382,14 @@ def _run_up(
         if prog.t_idle is not None or t >= t_engaged + t_cap:
             break
         if t >= t_end - 0.5 * h and prog.t_band is None:  # not in the idle band: failed
+            break
+        low = st.idle_speed * (1.0 - st.idle_tolerance)
+        if (
+            early_exit
+            and prog.t_band is None
+            and running_down(prog.run_times, prog.run_speeds, prog.t_release, low)
+        ):
+            prog.early_exit = EXIT_RUN_DOWN
             break
         _after_piece(run, aid, trace, False)
 
@@ -475,10 +509,31 @@ def _idle_scan(prog: _Progress, rows: np.ndarray, st: Any) -> tuple:
 
 def _watch(rows: np.ndarray, prog: _Progress, st: Any) -> None:
     """Update the idle band (on the cycle-mean speed) from new rows."""
-    t_band, k, _, prog.times, prog.angles = _idle_scan(prog, rows, st)
+    t_band, k, w, prog.times, prog.angles = _idle_scan(prog, rows, st)
+    if w is not None and len(w):
+        prog.run_times = np.concatenate([prog.run_times, prog.times[-len(w) :]])
+        prog.run_speeds = np.concatenate([prog.run_speeds, w])
     prog.t_band = t_band
     if k is not None:
         prog.t_idle = t_band
+
+
+def _no_fire_in_sight(run: Run, prog: _Progress, st: Any, t_crank: float,
+                      trace: np.ndarray) -> bool:  # fmt: skip
+    """Record the cranking's ignition trend after a piece and judge it
+    (:func:`cranksim.solve.start_exits.no_fire_in_sight`): only while nothing has fired
+    and the ECU has never reset."""
+    gas = run.system.engine.gas.state
+    if float(gas["fires"].sum()) > 0.0 or run.system.ecu.state[0]["resets"] > 0:
+        prog.ignition.clear()
+        return False
+    sig = signals_of(trace)
+    prog.ignition.append((float(sig["crank_angle"][-1]), float(gas["ignition_last"].max()),
+                          float(gas["fuel_injected"].sum())))  # fmt: skip
+    t = float(sig["time"][-1])
+    w = cycle_mean_speed(prog.times, prog.angles, len(prog.times) - 1)
+    return no_fire_in_sight(prog.ignition, t, t_crank + st.max_cranking_time, float(w[-1]),
+                            st.min_cranking_speed)  # fmt: skip
 
 
 def _reason(crank: np.ndarray, prog: _Progress, st: Any, run: Run) -> str:

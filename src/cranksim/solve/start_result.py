@@ -194,6 +194,7 @@ def start_result(
         "time_to_first_fire_s": prog.t_first_fire,
         "time_to_idle_s": prog.t_idle,
         "key_release_s": prog.t_release,
+        "early_exit": getattr(prog, "early_exit", None),
         "peak_current_A": float(np.max(signals["current"])),
         "min_battery_voltage_V": float(np.min(signals["battery_voltage"])),
         "idle_speed_rpm": rad_s_to_rpm(st.idle_speed),
