@@ -54,7 +54,9 @@ def part_a() -> None:
         ("-25 C glow plugs", -25.0, "glow_plugs", {}),
         ("+20 C, battery 3x r_internal", 20.0, "none", {"battery.r_internal_ref": 0.009}),
     ):
-        r = simulate_start(apply_overrides(load_params(SET), over), C0 + t_c, aid=aid)
+        # the whole run (the early exits leave the outcome, not the counts after it)
+        p = apply_overrides(load_params(SET), over)
+        r = simulate_start(p, C0 + t_c, aid=aid, early_exit=False)
         s = r.summary
         print(_line(label, s))
         e, d = s["ecu"], s["aid_detail"]
