@@ -251,10 +251,11 @@ def test_out_of_range_requests_are_refused(kwargs, match):
 
 
 def test_divergence_is_reported_with_time_and_state():
-    # A crank inertia of 1 ug m^2 makes the mechanics far stiffer than the 2 ms step
-    # can follow; the run must stop with a SimulationError naming the time and state.
+    # A motor inertia of 1e-9 kg m^2 (with the smallest engine inertia the schema allows)
+    # makes the mechanics far stiffer than the 2 ms step can follow; the run must stop with
+    # a SimulationError naming the time and state.
     p = apply_overrides(
-        NED, {"engine.inertia": 1e-9, "engine.scale_reciprocating": 0.0, "starter.inertia": 1e-9}
+        NED, {"engine.inertia": 1e-3, "engine.scale_reciprocating": 0.0, "starter.inertia": 1e-9}
     )
     with pytest.raises(SimulationError, match=r"diverged at t = .* crank speed"):
         simulate(p, C0 - 30.0, duration=1.0, time_step=2e-3)
