@@ -61,8 +61,9 @@ def add(subparsers) -> None:
         action="append",
         required=True,
         metavar="FILE",
-        help="characteristic table (a CSV with load_torque_Nm and source columns) "
-        "or measured trace (.csv, .xlsx); repeatable",
+        help="characteristic table (a CSV with load_torque_Nm and source columns), "
+        "measured trace (.csv, .xlsx) or compression reading (a TOML file with a "
+        "[compression] table); repeatable",
     )
     p.add_argument(
         "--source",
@@ -140,7 +141,13 @@ def _check_out_file(path: Path) -> None:
 
 def _read_data(args) -> list:
     """The characteristic tables and traces of ``--against``."""
-    from cranksim.studies.calibrate import is_characteristic_file, read_characteristic, read_trace
+    from cranksim.studies.calibrate import (
+        is_characteristic_file,
+        is_compression_file,
+        read_characteristic,
+        read_compression_reading,
+        read_trace,
+    )
 
     data = []
     source = None if args.source == "all" else args.source
@@ -150,6 +157,8 @@ def _read_data(args) -> list:
             raise CranksimError(f"--against {path}: no such file")
         if is_characteristic_file(path):
             data.append(read_characteristic(path, source, temps))
+        elif is_compression_file(path):
+            data.append(read_compression_reading(path))
         else:
             data.append(
                 read_trace(
@@ -254,6 +263,9 @@ def _print(base, cal, doc) -> None:
                 f"{q} {100 * v:.2f} %" for q, v in ds["max_abs_relative_error"].items()
             )
             print(f"\n{ds['data']}: max |relative error| {errs}")
+        elif ds["kind"] == "compression":
+            bars = ", ".join(f"{p['model_bar']:.2f}" for p in ds["points"])
+            print(f"\n{ds['data']}: model {bars} bar")
         else:
             errs = ", ".join(
                 f"{q.rsplit('_', 1)[0]} {v:.4g} {q.rsplit('_', 1)[1]}"
