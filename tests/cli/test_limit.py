@@ -20,7 +20,7 @@ def test_limit_criterion_start_finds_the_limit(capsys, tmp_path):
     doc = json.loads((out / "limit.json").read_text())
     assert doc["command"] == "limit" and doc["criterion"] == "start"
     assert doc["status"] == "found" and doc["aid"] == "none"
-    assert 8.0 < doc["temperature_C"] <= 10.0  # the default set's limit (about +8.3 C, docs/start_acceptance.md)
+    assert 8.0 < doc["temperature_C"] <= 10.0  # about +8.3 C (docs/start_acceptance.md)
     lines = stdout.splitlines()
     assert lines[0] == doc["message"] and lines[0].startswith("start limit +")
     assert len(lines) == 1 + len(doc["points"])  # the message, one line per evaluated point
