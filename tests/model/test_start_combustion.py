@@ -128,3 +128,20 @@ def test_motored_gas_injects_nothing():
     assert s["fuel"] == 0.0 and s["fuel_heat"] == 0.0 and s["fires"] == 0 == s["misfires"]
     assert isinstance(eng.gas.fuel, cg.NoFuel)
     assert np.all(eng.gas.state["ignition_angle"] == -1.0)
+
+
+def test_a_trimmed_injection_below_the_threshold_is_not_a_misfire():
+    # issue 23: the governor trims the injection towards zero near its cut speed; a cycle of a
+    # fraction of a milligram that does not ignite is not counted (cg.MISFIRE_MIN_FUEL, 1 mg),
+    # one of 1 mg or more is. The same cold charge as above, driven at the same speed: only
+    # the governor's quantity differs (a smaller start quantity stands for the trimmed one).
+    rho = load_params("ned-r78m45").params.start.fuel_density  # fuel_per_stroke is a volume
+    small = 0.5 * cg.MISFIRE_MIN_FUEL / rho  # 0.5 mg as a volume [m^3]
+    eng, _ = _engine(-20.0, {"start.fuel_per_stroke": small})
+    s = _cycle(eng, 1)[-1][1]
+    assert 0.0 < s["fuel"] < cg.MISFIRE_MIN_FUEL
+    assert s["fires"] == 0 and s["ignition_integral"] < 1.0  # unignited, as the full one
+    assert s["misfires"] == 0
+    eng, _ = _engine(-20.0, {"start.fuel_per_stroke": 4 * small})  # 2 mg
+    s = _cycle(eng, 1)[-1][1]
+    assert s["fuel"] >= cg.MISFIRE_MIN_FUEL and s["fires"] == 0 and s["misfires"] == 1

@@ -117,7 +117,8 @@ GAS_STATE_FIELDS = (
     Field("fuel_heat", "J", "heat released by combustion, cumulative"),
     Field("fuel_injected", "kg", "fuel injected, cumulative"),
     Field("fires", "-", "cycles that ignited, cumulative"),
-    Field("misfires", "-", "cycles with fuel that did not ignite in the window, cumulative"),
+    Field("misfires", "-", "cycles with at least MISFIRE_MIN_FUEL (1 mg) of fuel that did not "
+          "ignite in the window, cumulative"),
     Field("residual_temperature", "K", "residual gas left by a fired cycle (0: none, cold)"),
     Field("air", "kg", "fresh air trapped this cycle (the residual gas excluded)"),
     Field("first_ignition_theta", "rad", "cylinder-1 crank angle of this cylinder's first fire"),
@@ -302,6 +303,15 @@ def _dry_step(gas, eng, k, s, m, m_p, th_a, th_b, w_a, w_b, t_w, h_w, dt):
     s.dry_temperature = t_d + 0.5 * dt * (d1 + d2)
 
 
+#: [kg] the smallest injection counted as a misfire when it does not ignite: 1 mg (about
+#: 1.2 mm^3 of diesel, a pilot-injection-sized quantity and 2 % of the default start
+#: quantity). The governor trims the injection towards zero near its cut speed; an unignited
+#: cycle of a fraction of a milligram is not a failed combustion, and counting it made the
+#: misfire count move by one or two with the time step (issue 23). A stated reporting
+#: threshold: the fuel is injected and its spray modelled as before.
+MISFIRE_MIN_FUEL = 1.0e-6
+
+
 @jit
 def _evo(gas, eng, s):
     """EVO ends the closed period: the cycle's leakage and ignition integral (of a start: of
@@ -338,7 +348,7 @@ def _ignition(gas, s, c_a, c_b, w_a, w_b, dt, delay_a, theta_b, p_b):
             if s.fires == 0.0:  # as a cylinder-1 crank angle: theta_b - c_b is its offset
                 s.first_ignition_theta = s.ignition_angle + theta_b - c_b
             s.fires += 1.0
-    if c_a < gas.ignition_end <= c_b and s.fuel > 0.0 and s.ignition_angle < 0.0:
+    if c_a < gas.ignition_end <= c_b and s.fuel >= MISFIRE_MIN_FUEL and s.ignition_angle < 0.0:
         s.misfires += 1.0  # the window closed without ignition: the fuel is lost
 
 

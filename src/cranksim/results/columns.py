@@ -68,7 +68,7 @@ STUDY_COLUMNS = {
     "started": "Whole start: the engine reached idle on its own (simulate_start)",
     "time_to_idle_s": "Whole start: time from key-on to idle (NaN: not started)",
     "time_to_first_fire_s": "Whole start: time from key-on to the first combustion (NaN: none)",
-    "misfires": "Whole start: injected cycles that did not ignite",
+    "misfires": "Whole start: injected cycles (at least 1 mg of fuel) that did not ignite",
     "start_reason": "Whole start: why it did not start (empty when it started)",
 }
 _CYLINDER = re.compile(r"(?P<signal>torque_\w+)_cyl(?P<k>\d+)_Nm")
