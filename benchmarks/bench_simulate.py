@@ -138,6 +138,21 @@ def main(argv: list[str] | None = None) -> int:
         f"cranksim   polytrope: median {poly_s * 1e3:.1f} ms wall / "
         f"{poly_cpu * 1e3:.1f} ms CPU; the first-law gas costs {cranksim_s / poly_s:.2f}x"
     )
+    # the set's own default friction (components: mixed lubrication, film temperatures),
+    # which the issue-19 target (60 ms per 20 s run) is about; no baseline has it
+    default = load_params("ned-r78m45")
+    _timed(simulate, default, **kw)
+    dwalls, dcpus = [], []
+    for _ in range(repeats):
+        _, w, c = _timed(simulate, default, **kw)
+        dwalls.append(w)
+        dcpus.append(c)
+    default_s, default_cpu = statistics.median(dwalls), statistics.median(dcpus)
+    print(
+        f"cranksim   default friction ({default.params.models.friction}): median "
+        f"{default_s * 1e3:.1f} ms wall / {default_cpu * 1e3:.1f} ms CPU; "
+        f"{default_s / cranksim_s:.2f}x the thesis friction"
+    )
     res = gas_res
     mean_c = res.summary["mean_crank_speed_rpm"]
     peak_c = res.summary["peak_current_A"]
@@ -202,6 +217,7 @@ def main(argv: list[str] | None = None) -> int:
     speedup_cpu = baseline_cpu / cranksim_cpu if cranksim_cpu > 0 else float("inf")
     targets = {
         "cranksim_under_60ms_wall": cranksim_s < TARGET_CRANKSIM_S,
+        "default_friction_under_60ms_wall": default_s < TARGET_CRANKSIM_S,
         "cranksim_under_60ms_cpu": cranksim_cpu < TARGET_CRANKSIM_S,
         "speedup_at_least_300": speedup >= TARGET_SPEEDUP,
         "second_process_at_most_0.8s": second_s <= TARGET_SECOND_PROCESS_S,
@@ -217,6 +233,8 @@ def main(argv: list[str] | None = None) -> int:
     doc = {
         "cranksim_s": round(cranksim_s, 5),
         "cranksim_polytrope_s": round(poly_s, 5),
+        "cranksim_default_friction_s": round(default_s, 5),
+        "cranksim_default_friction_cpu_s": round(default_cpu, 5),
         "gas_cost_ratio": round(cranksim_s / poly_s, 3),
         "mean_speed_default_rpm": round(gas_res.summary["mean_crank_speed_rpm"], 4),
         "baseline_s": round(baseline_s, 3),

@@ -71,9 +71,11 @@ GROUPS = ("compression", "rings", "skirt", "bearings", "valvetrain", "oil_pump",
 
 
 def engine_table() -> str:
-    """Mean crank speed and mean drag per group: thesis, cranksim 0.1, cranksim now."""
+    """Mean crank speed and mean drag per group: thesis, cranksim 0.1, the 0.3 friction laws,
+    cranksim now."""
     base = load_params("ned-r78m45")
     old = apply_overrides(base, _physics_0_1())
+    thesis_friction = apply_overrides(base, {"models.friction": "thesis"})
     head = " | ".join(g.replace("_", " ") for g in GROUPS)
     lines = [
         f"| T [C] | run | mean speed [rpm] | mean drag [N m] | {head} |",
@@ -85,7 +87,12 @@ def engine_table() -> str:
         sim, meas = thesis[t]
         lines.append(f"| {t:+d} | thesis simulation | {sim} | |{blank}")
         lines.append(f"| {t:+d} | thesis measurement | {meas} | |{blank}")
-        for name, p in (("cranksim 0.1 (polytrope, 5W-30)", old), ("cranksim now", base)):
+        runs = (
+            ("cranksim 0.1 (polytrope, 5W-30)", old),
+            ("cranksim 0.3 friction (models.friction = thesis)", thesis_friction),
+            ("cranksim now (components friction)", base),
+        )
+        for name, p in runs:
             s = simulate(p, 273.15 + t).summary
             g = s["mean_torque_by_group_Nm"]
             cells = " | ".join(f"{g.get(k, 0.0):.1f}" for k in GROUPS)
