@@ -15,6 +15,7 @@ import numpy as np
 import pytest
 
 from cranksim.model import engagement as eg
+from cranksim.model import engagement_layout as egl
 from cranksim.model.operating import operating_point
 from cranksim.params.loader import apply_overrides, load_params
 from cranksim.physics.pinion import abutting, rotation_to_gap
@@ -36,11 +37,11 @@ def _op(temperature_c=20.0, **overrides):
 def _kernel(eng, h=2e-6, t_max=0.1, stride=1000):
     """Run the compiled kernel on an :data:`Engagement` directly (for modified tuples)."""
     n_max = int(math.ceil(t_max / h - 1e-9))
-    trace = np.zeros((n_max // stride + 2, len(eg.ENGAGEMENT_TRACE_FIELDS)))
-    audit = np.zeros(len(eg.ENGAGEMENT_AUDIT_FIELDS))
-    out = np.zeros(1, dtype=eg.ENGAGEMENT_OUT_DTYPE)
+    trace = np.zeros((n_max // stride + 2, len(egl.ENGAGEMENT_TRACE_FIELDS)))
+    audit = np.zeros(len(egl.ENGAGEMENT_AUDIT_FIELDS))
+    out = np.zeros(1, dtype=egl.ENGAGEMENT_OUT_DTYPE)
     rows = run_eg.engage(eng, h, n_max, stride, trace, audit, out)
-    signals = {n: trace[:rows, k] for k, n in enumerate(eg.ENGAGEMENT_TRACE_NAMES)}
+    signals = {n: trace[:rows, k] for k, n in enumerate(egl.ENGAGEMENT_TRACE_NAMES)}
     return out[0], signals, eg.engagement_energy_audit(audit)
 
 
@@ -96,7 +97,7 @@ def test_closed_contacts_short_the_pull_in_winding():
     # with u50 = u0 - r_b (i + i_h) - r_c i_h, N_p i_p + N_h i_h = R phi, and
     # L di/dt = u0 - r_b (i + i_h) - r_cable i - R_m i - K wm: residuals rel 1e-10.
     eng = eg.engagement_of(_op(), THETA0)
-    y = eg.EngagementState(4.5e-4, eng.solenoid.plunger_travel, 0.0, 800.0, 50.0, 0.3)
+    y = egl.EngagementState(4.5e-4, eng.solenoid.plunger_travel, 0.0, 800.0, 50.0, 0.3)
     c = eg.circuit(eng, y, True)
     assert (
         eng.solenoid.pull_in_resistance * c.i_pull + eng.solenoid.pull_in_turns * c.flux_rate
@@ -167,7 +168,7 @@ def test_pinion_arriving_in_a_gap_meshes_without_abutment():
     assert s["time_mesh_s"] == s["time_contacts_s"] == s["time_engaged_s"] == r.time
     # meshed with the contacts open at the same step: the engine holds the motor
     assert r.motor_speed == 0.0
-    assert list(r.signals) == list(eg.ENGAGEMENT_TRACE_NAMES)
+    assert list(r.signals) == list(egl.ENGAGEMENT_TRACE_NAMES)
     assert r.signals["time"][-1] == r.time
     # the dynamic peak lies below the steady blocked-plunger current (motional back-EMF)
     eng = eg.engagement_of(_op(), THETA0)
@@ -239,7 +240,7 @@ def test_blocked_plunger_steady_state_is_ohms_law():
     # rest) and the windings are resistors: i_h = u50/R_h, i_p = (u50 - e)/(R_p + R_m), with
     # u50 from the network (_steady_blocked). After 24 time constants: rel 1e-6.
     eng, rec, sig = _blocked_run()
-    assert rec["status"] == eg.NOT_PULLED_IN
+    assert rec["status"] == egl.NOT_PULLED_IN
     assert np.all(sig["plunger_travel"] == 0.0)
     e = eng.kt_no_load * rec["motor_speed_end"]
     u50, ip, ih = _steady_blocked(eng, e)

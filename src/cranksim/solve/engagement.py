@@ -16,6 +16,18 @@ import numpy as np
 
 from cranksim.jit import compiled
 from cranksim.model.engagement import (
+    circuit,
+    drive_travel,
+    driver_angle,
+    engagement_energy_audit,
+    engagement_of,
+    engagement_spring_energy,
+    face_offset,
+    rk4_step,
+    stored_mechanical,
+    trace_row,
+)
+from cranksim.model.engagement_layout import (
     ENGAGED,
     ENGAGEMENT_AUDIT_FIELDS,
     ENGAGEMENT_OUT_DTYPE,
@@ -27,16 +39,6 @@ from cranksim.model.engagement import (
     STATUS_NAMES,
     EngagementEnd,
     EngagementState,
-    circuit,
-    drive_travel,
-    driver_angle,
-    engagement_energy_audit,
-    engagement_of,
-    engagement_spring_energy,
-    face_offset,
-    rk4_step,
-    stored_mechanical,
-    trace_row,
 )
 from cranksim.model.operating import OperatingPoint
 from cranksim.physics.pinion import abutting, meshed, pinion_axial_position
