@@ -25,7 +25,8 @@ from scipy.optimize import brentq
 from scipy.special import exp1
 
 from cranksim.errors import ParameterError
-from cranksim.model.friction import CAM, FILM_NODES, FRICTION, PISTON
+from cranksim.model.friction import FRICTION
+from cranksim.model.friction_films import CAM, FILM_NODES, PISTON
 from cranksim.model.friction_tables import CORRELATION_SPEEDS, engine_displacement
 from cranksim.model.layouts import GROUP_NAMES, PER_CYLINDER_DTYPE
 from cranksim.model.motored import motored_cycle_means, motored_steps

@@ -12,7 +12,7 @@ friction groups. Variants:
   cam journals (Petroff), the cams on flat (bucket) followers with boundary friction at the
   spring load, the oil pump's hydraulic power at the gallery pressure plus its gerotor's
   drag, the timing-drive accessories. The films of the bearings, the pistons and the pump
-  carry their temperature as a state (:data:`FILM_DTYPE`, one node per kind of contact),
+  carry their temperature as a state (:mod:`~cranksim.model.friction_films`, a node per kind),
   heated by their friction power and cooled into the metal at the soak temperature; their
   viscosity follows (Vogel, and Cross shear thinning in the bearings).
 * ``thesis`` -- the thesis's laws (4.12-4.22) at the bulk oil viscosity, bit for bit what
@@ -36,13 +36,20 @@ import numpy as np
 
 from cranksim.errors import ParameterError, SimulationError
 from cranksim.jit import compiled
+from cranksim.model.friction_films import (
+    BIG_END,
+    CAM,
+    MAIN,
+    PISTON,
+    PUMP,
+    film_heat_breakdown,
+    initial_films,
+)
 from cranksim.model.layouts import PER_CYLINDER_DTYPE, Field, record_dtype
 from cranksim.model.submodel import Family, compiled_tuple, pick, schema_fields
 from cranksim.physics.accessories import oil_pump_hydraulic_torque, timing_drive_torque
 from cranksim.physics.compression import cylinder_pressure_at_volume
 from cranksim.physics.film_temperature import (
-    bearing_film_capacity,
-    bearing_film_conductance,
     couette_effective_viscosity,
     film_temperature_step,
 )
@@ -83,23 +90,6 @@ KIN_FIELDS = (
     Field("pressure", "Pa", "cylinder pressure"),
 )
 KIN_DTYPE = record_dtype(KIN_FIELDS)
-
-#: the film nodes of ``components``: one per kind of contact (the contacts of a kind are alike
-#: by the engine's symmetry), each heated by the mean friction power of one such contact
-FILM_NODES = ("main_bearing", "big_end", "cam_bearing", "piston", "oil_pump")
-MAIN, BIG_END, CAM, PISTON, PUMP = range(len(FILM_NODES))
-FILM_FIELDS = (
-    Field("temperature", "K", "effective film temperature of the node"),
-    Field("viscosity", "Pa s", "film viscosity at that temperature (and shear rate)"),
-    Field("power", "W", "friction power into one contact of the node, last evaluation"),
-    Field("power_prev", "W", "that power at the end of the last accepted step"),
-    Field("capacity", "J/K", "heat capacity of the node (film + the metal that follows it)"),
-    Field("conductance", "W/K", "conductance to the metal at the soak temperature"),
-    Field("contacts", "-", "contacts of this kind in the engine"),
-    Field("heat_in", "J", "friction heat into the node's contacts, cumulative (all contacts)"),
-    Field("conducted", "J", "heat conducted to the metal, cumulative (all contacts)"),
-)
-FILM_DTYPE = record_dtype(FILM_FIELDS)
 
 FRICTION = Family(
     "friction",
@@ -447,42 +437,6 @@ def _components_outputs(fr):
     return hottest
 
 
-def initial_films(e: Any, soak: float) -> np.ndarray:
-    """The film nodes at rest after a soak at ``soak`` [K], with their heat capacities and
-    conductances (:func:`cranksim.physics.film_temperature.bearing_film_capacity`,
-    :func:`~cranksim.physics.film_temperature.bearing_film_conductance`)."""
-    films = np.zeros(len(FILM_NODES), dtype=FILM_DTYPE)
-    films["temperature"] = soak
-    bearings = (
-        (MAIN, e.main_bearing_diameter, e.main_bearing_length, e.main_bearings),
-        (BIG_END, e.big_end_diameter, e.big_end_length, e.cylinders),
-        (CAM, e.cam_bearing_diameter, e.cam_bearing_length, e.cam_bearings),
-    )
-    for node, d, length, count in bearings:
-        f = films[node]
-        f["capacity"] = float(
-            bearing_film_capacity(
-                0.5 * d, length, e.bearing_film_layer, e.metal_volumetric_heat_capacity
-            )  # fmt: skip
-        )
-        f["conductance"] = float(
-            bearing_film_conductance(
-                0.5 * d,
-                length,
-                e.bearing_shell_thickness,
-                e.bearing_shell_conductivity,
-                e.bearing_back_contact_conductance,
-            )  # fmt: skip
-        )
-        f["contacts"] = float(count)
-    films[PISTON]["capacity"] = e.piston_heat_capacity
-    films[PISTON]["conductance"] = e.piston_conductance
-    films[PISTON]["contacts"] = float(e.cylinders)
-    films[PUMP]["capacity"] = e.pump_rotor_heat_capacity
-    films[PUMP]["contacts"] = 1.0
-    return films
-
-
 def _components(op: Any, packed: Any) -> Any:
     p = op.params
     e, o = p.engine, p.oil
@@ -529,22 +483,12 @@ def _components(op: Any, packed: Any) -> Any:
 
 
 def film_breakdown(fr: Any) -> dict[str, float] | None:
-    """Where the friction heat of the film nodes went [J], beside the energy balance: into
-    the bearing films (part of ``engine_bearings_J``), the pistons (half the skirts' friction,
-    part of ``engine_skirt_J``) and the pump film (the gerotor's drag, part of
-    ``engine_oil_pump_J``); conducted to the metal; stored in the films. ``None`` for a
-    friction without film states."""
+    """Where the friction heat of the film nodes went [J], beside the energy balance
+    (:func:`~cranksim.model.friction_films.film_heat_breakdown`); ``None`` for a friction
+    without film states."""
     if not FRICTION.traits_of(fr).get("film_state"):
         return None
-    f = fr.films
-    stored = f["contacts"] * f["capacity"] * (f["temperature"] - fr.metal_temperature)
-    return {
-        "film_heat_bearings_J": float(f["heat_in"][[MAIN, BIG_END, CAM]].sum()),
-        "film_heat_pistons_J": float(f["heat_in"][PISTON]),
-        "film_heat_pump_J": float(f["heat_in"][PUMP]),
-        "film_heat_to_metal_J": float(f["conducted"].sum()),
-        "film_heat_stored_J": float(stored.sum()),
-    }
+    return film_heat_breakdown(fr.films, fr.metal_temperature)
 
 
 FRICTION.variant(

@@ -27,7 +27,8 @@ from typing import Any
 import numpy as np
 
 from cranksim.errors import SimulationError
-from cranksim.model.friction import FILM_NODES, FRICTION
+from cranksim.model.friction import FRICTION
+from cranksim.model.friction_films import FILM_NODES
 from cranksim.model.friction_tables import engine_displacement, pnh_fmep, sandoval_heywood
 from cranksim.model.layouts import GROUP_NAMES, PER_CYLINDER_DTYPE
 from cranksim.model.motored import motored_cycle_means
