@@ -173,3 +173,23 @@ def test_the_start_hook(feedback):
     assert bal["heat_in_J"] == pytest.approx(cranking + engagement, rel=1e-12)
     assert abs(bal["closure_error_J"]) < 1e-6 * bal["heat_in_J"]
     assert c.time == pytest.approx(res.summary["end_time_s"], abs=1e-9)
+
+
+def test_the_start_aid_stays_on_the_battery_with_the_feedback():
+    # the glow plugs' load (Source.g_aux, set by simulate_start between 10 ms pieces) must
+    # survive the thermal run's source replacements: without it the -25 C cranking voltage
+    # before the first fire is 0.26 V higher (docs/start_acceptance.md); the feedback itself
+    # moves it by far less in the first 0.3 s (the winding warms by a few K)
+    plain = simulate_start("ned-r78m45", T_COLD, aid="glow_plugs")
+    c = thermal_coupling("ned-r78m45", T_COLD, feedback=True)
+    hook = StartHook(c)
+    res = simulate_start("ned-r78m45", T_COLD, aid="glow_plugs", cranking_hook=hook)
+    hook.finish()
+
+    def voltage_at(r, t):
+        s = r.signals
+        return float(np.interp(t, s["time"], s["battery_voltage"]))
+
+    for t in (0.2, 0.3):
+        assert voltage_at(res, t) == pytest.approx(voltage_at(plain, t), abs=0.05)
+    assert res.summary["started"] == plain.summary["started"]

@@ -322,7 +322,7 @@ class ThermalCoupling:
             )
             battery = battery._replace(u0=u0)
         g = m.hold_in_conductance(s.nodes[SOLENOID])
-        src = make_source(u0, r_batt, op.values["cable"]["resistance"], g, r1, 0.0, u0)
+        src = make_source(u0, r_batt, op.values["cable"]["resistance"], g, r1, 0.0, u0, 0.0)
         return motor, kt, battery, src
 
     # ---- a run ------------------------------------------------------------------------

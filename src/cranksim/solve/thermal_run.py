@@ -35,7 +35,7 @@ from cranksim.physics.battery import open_circuit_voltage
 from cranksim.physics.starter_thermal import LOSS_NAMES, NODE_NAMES, SOLENOID
 from cranksim.results.result import Result
 from cranksim.solve import chain
-from cranksim.solve.setup import Run, check_run
+from cranksim.solve.setup import Run, check_run, with_aid
 from cranksim.solve.thermal import ThermalCoupling, ThermalModel, ThermalState
 
 #: [s] simulated time between two exchanges with the thermal network (its fastest mode: 3.8 s)
@@ -90,8 +90,16 @@ class ThermalRun(Run):
         someone else replaced (the key released: the main contacts open) stays theirs."""
         motor, kt, battery, src = self.coupling.electrical()
         self.system = self.system._replace(motor=motor, kt=kt, battery=battery)
-        if self.source is self._managed:
-            self.source = self._managed = src
+        cur, managed = self.source, self._managed
+        # a start aid set on the managed source between pieces (simulate_start's with_aid:
+        # the same cable and hold-in winding) keeps it managed, and the aid's load is kept
+        aid_only = (
+            managed is not None
+            and cur.r_cable == managed.r_cable
+            and cur.g_solenoid == managed.g_solenoid
+        )
+        if cur is managed or aid_only:
+            self.source = self._managed = with_aid(src, cur.g_aux) if cur.g_aux > 0.0 else src
         self._stage = None  # the stage values at the state, with the new parts
 
     def exchange(self) -> None:
