@@ -121,7 +121,7 @@ TEXT_CASES = {
     ),
     "5000-digit integer": (
         with_line("cylinders", "cylinders = " + "9" * 5000),
-        ["a number cranksim cannot read"],
+        ["engine.cylinders: a 5000-digit number", "at most 4300 digits"],  # issue 23
     ),
     "malformed TOML": (BASE + "\nbore = = 1\n", ["malformed TOML"]),
 }

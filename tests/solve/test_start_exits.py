@@ -85,7 +85,7 @@ def _both(t_c, aid="none", **over):
         (8.0, "none", {}, None),
         (2.0, "none", {}, EXIT_NO_FIRE),
         (-25.0, "none", {}, EXIT_NO_FIRE),
-        (-25.0, "glow_plugs", {}, EXIT_RUN_DOWN),
+        (-25.0, "glow_plugs", {}, None),  # starts with the friction of issue 19
         (-20.0, "glow_plugs", {"start.pre_glow_time": 0.0}, None),
     ],
 )
@@ -96,3 +96,13 @@ def test_the_exits_do_not_change_the_outcome(t_c, aid, over, taken):
     assert short["early_exit"] == taken
     if taken is not None:  # the exit saved simulated time
         assert short["end_time_s"] < full["end_time_s"] - 0.5
+
+
+def test_no_fire_judge_waits_while_the_cranking_speeds_up():
+    # the oil films heat by their own shear: a rising cranking speed means the charge warms
+    # later than the judged cycles show (found at +2 C: a fire at 10.04 s after an exit);
+    # the same flat history is judged only when the speed has not risen
+    flat = [0.2] * (NO_FIRE_CYCLES + 2)
+    assert no_fire_in_sight(_history(flat), 1.0, 10.0, 25.0, 8.38, 25.0)
+    assert no_fire_in_sight(_history(flat), 1.0, 10.0, 25.0, 8.38, 26.0)  # slowing down
+    assert not no_fire_in_sight(_history(flat), 1.0, 10.0, 25.0, 8.38, 24.0)  # speeding up

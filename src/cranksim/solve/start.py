@@ -64,6 +64,7 @@ from cranksim.solve.setup import (
 from cranksim.solve.start_exits import (
     EXIT_NO_FIRE,
     EXIT_RUN_DOWN,
+    NO_FIRE_CYCLES,
     no_fire_in_sight,
     running_down,
 )
@@ -542,9 +543,13 @@ def _no_fire_in_sight(run: Run, prog: _Progress, st: Any, t_crank: float,
     prog.ignition.append((float(sig["crank_angle"][-1]), float(gas["ignition_last"].max()),
                           float(gas["fuel_injected"].sum())))  # fmt: skip
     t = float(sig["time"][-1])
-    w = cycle_mean_speed(prog.times, prog.angles, len(prog.times) - 1)
+    angles = np.asarray(prog.angles)
+    # the cycle-mean speed now and NO_FIRE_CYCLES engine cycles ago (NaN before a cycle)
+    back = angles[-1] - NO_FIRE_CYCLES * 4.0 * math.pi
+    then = min(int(np.searchsorted(np.maximum.accumulate(angles), back)), len(angles) - 1)
+    w = cycle_mean_speed(prog.times, angles, then)
     return no_fire_in_sight(prog.ignition, t, t_crank + st.max_cranking_time, float(w[-1]),
-                            st.min_cranking_speed)  # fmt: skip
+                            st.min_cranking_speed, float(w[0]))  # fmt: skip
 
 
 def _reason(crank: np.ndarray, prog: _Progress, st: Any, run: Run) -> str:

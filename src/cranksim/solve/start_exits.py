@@ -13,7 +13,10 @@ Two exits, each judged between the 10 ms pieces of the run:
   is a first-order approach to a steady state, so the logarithm grows more slowly later than
   over the cycles measured; the factor covers what is not. Only while the engine cranks at
   :data:`SPEED_MARGIN` times ``start.min_cranking_speed`` or more (the failure's reason, by
-  the mean cranking speed, cannot change).
+  the mean cranking speed, cannot change), and not while the cranking speed is still rising
+  (the friction's oil films heat by their own shear over the first seconds: the speed, and
+  with it the charge temperature, rise later than the cycles measured show; found at +2 C,
+  where a start fired at 10.04 s after the exit had judged it out of sight).
 * **Running down** (after key release, not in the idle band): once the engine-cycle mean
   speed has stayed below the idle band's lower edge for the last :data:`RUN_DOWN_CYCLES`
   whole engine cycles after the release and has fallen (or held) over each of them, the run
@@ -59,6 +62,7 @@ def no_fire_in_sight(
     time_limit: float,
     cycle_speed: float,
     min_speed: float,
+    speed_then: float = math.nan,
 ) -> bool:
     """Whether the cranking engine will not fire before the cranking time limit.
 
@@ -72,6 +76,11 @@ def no_fire_in_sight(
         The crank speed averaged over the last engine cycle [rad/s].
     min_speed : float
         ``start.min_cranking_speed`` [rad/s].
+    speed_then : float, optional
+        The engine-cycle mean speed :data:`NO_FIRE_CYCLES` cycles ago [rad/s]. A cranking
+        speed that has risen since (the oil films heating by their own shear lower the
+        friction over the first seconds) means the conditions are still improving: no
+        judgement (NaN: not checked).
 
     Examples
     --------
@@ -84,6 +93,8 @@ def no_fire_in_sight(
     """
     if not history or not math.isfinite(cycle_speed) or cycle_speed < SPEED_MARGIN * min_speed:
         return False
+    if math.isfinite(speed_then) and cycle_speed > speed_then:
+        return False  # still speeding up: the trend of the integral is not settled
     theta, i_now, fuel_now = history[-1]
     if i_now <= 0.0:
         return False
