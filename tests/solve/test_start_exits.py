@@ -83,7 +83,7 @@ def _both(t_c, aid="none", **over):
         (20.0, "none", {}, None),
         (8.5, "none", {}, None),
         (8.0, "none", {}, None),
-        (2.0, "none", {}, EXIT_NO_FIRE),
+        (2.0, "none", {}, None),  # the cranking speeds up as the films heat: no judgement
         (-25.0, "none", {}, EXIT_NO_FIRE),
         (-25.0, "glow_plugs", {}, None),  # starts with the friction of issue 19
         (-20.0, "glow_plugs", {"start.pre_glow_time": 0.0}, None),

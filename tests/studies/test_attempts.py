@@ -22,8 +22,12 @@ T = 248.15  # -25 C
 
 @pytest.fixture(scope="module")
 def five():
-    """Five 10 s cranking runs with 30 s pauses at -25 C, the default set."""
-    return attempts("ned-r78m45", T, crank=10.0, pause=30.0, count=5, start=False)
+    """Five 10 s cranking runs with 30 s pauses at -25 C, the default set with the friction
+    laws of 0.3 (``models.friction = "thesis"``), on which the phase-1 prototype's numbers
+    below were computed (the default components friction draws about 5 % less current at
+    -25 C: 78.9 C winding and 0.937 after the fifth, README)."""
+    p = apply_overrides(load_params("ned-r78m45"), {"models.friction": "thesis"})
+    return attempts(p, T, crank=10.0, pause=30.0, count=5, start=False)
 
 
 def test_the_armature_warms_and_the_charge_falls_attempt_by_attempt(five):
