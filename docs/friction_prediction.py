@@ -123,7 +123,9 @@ def build_cycle(e, p_atm, w):
         th = np.mod(theta - phases[k], 4 * np.pi)
         g, g1, g3, y = kin.slider_crank_state(th, r, e.rod_length, e.pin_offset, phi)
         volume = vol.cylinder_volume_from_displacement(y, e.bore, vc)
-        pc = cp.cylinder_pressure_at_volume(th, volume, e.ivc, e.evo, e.polytropic_index, p_atm, v_ivc)
+        pc = cp.cylinder_pressure_at_volume(
+            th, volume, e.ivc, e.evo, e.polytropic_index, p_atm, v_ivc
+        )
         axial = (pc - p_atm) * np.pi * e.bore**2 / 4 - e.reciprocating_mass * g1 * w * w
         arrays["g"][k], arrays["g1"][k], arrays["g3"][k], arrays["p"][k] = g, g1, g3, pc
         arrays["rod_force"][k] = axial / np.sqrt(1.0 - (np.sin(th - phi) * r / e.rod_length) ** 2)

@@ -97,8 +97,14 @@ def test_pieces_of_10_ms_follow_steps_of_a_tenth_of_a_millisecond():
         b.advance(float(u((k + 0.5) * 1e-4)), 0.0, 1e-4, (k + 1) * 1e-4, True)
     assert a.plug_temperature == pytest.approx(b.plug_temperature, abs=0.2)
     st = a.st
-    r = float(glow_plug_resistance(a.plug_temperature, st.glow_plug_cold_resistance,
-                                   st.glow_plug_reference_temperature, st.glow_plug_alpha))
+    r = float(
+        glow_plug_resistance(
+            a.plug_temperature,
+            st.glow_plug_cold_resistance,
+            st.glow_plug_reference_temperature,
+            st.glow_plug_alpha,
+        )
+    )
     power = 8.0**2 / r
     tau = st.glow_plug_heat_capacity / (st.glow_plug_conductance + power * st.glow_plug_alpha
                                         * st.glow_plug_cold_resistance / r)  # fmt: skip

@@ -339,9 +339,7 @@ def test_motored_cycle_losses_absorb_work():
     base = motored_cycle(heat_law="none", blowby_area=0.0, crevice_volume=0.0)["net_work"]
     heat = motored_cycle(blowby_area=0.0, crevice_volume=0.0, step_deg=0.5)
     leak = motored_cycle(heat_law="none", crevice_volume=0.0, step_deg=0.5)
-    more_leak = motored_cycle(
-        heat_law="none", crevice_volume=0.0, blowby_area=0.3e-6, step_deg=0.5
-    )
+    more_leak = motored_cycle(heat_law="none", crevice_volume=0.0, blowby_area=0.3e-6, step_deg=0.5)
     assert heat["net_work"] > base + 10.0
     assert leak["net_work"] > base + 1.0
     assert more_leak["net_work"] > leak["net_work"]

@@ -21,7 +21,6 @@ from cranksim.params.loader import apply_overrides, load_params
 from cranksim.solve.start import simulate_start
 from cranksim.solve.start_exits import (
     EXIT_NO_FIRE,
-    EXIT_RUN_DOWN,
     NO_FIRE_CYCLES,
     no_fire_in_sight,
     running_down,

@@ -29,16 +29,39 @@ def add(subparsers) -> None:
         "of the motored friction after a cold soak as the oil films heat.",
     )
     add_params_arguments(p.add_argument_group("parameters"), default="ned-r78m45")
-    p.add_argument("--temperatures", default="-20,20,90", metavar="SPEC",
-                   help="oil temperatures [degC]: a list or START:STOP:STEP (default -20,20,90)")
-    p.add_argument("--speeds", default="200,500,1000,2000,3000", metavar="SPEC",
-                   help="crank speeds [rpm]: a list or START:STOP:STEP")
-    p.add_argument("--decay-temperature", type=finite, default=-20.0, metavar="T",
-                   help="soak temperature of the decay [degC] (default -20)")
-    p.add_argument("--decay-speed", type=finite, default=1000.0, metavar="RPM",
-                   help="speed of the decay (default 1000 rpm)")
-    p.add_argument("--decay-duration", type=finite, default=10.0, metavar="S",
-                   help="motored time of the decay [s] (default 10)")
+    p.add_argument(
+        "--temperatures",
+        default="-20,20,90",
+        metavar="SPEC",
+        help="oil temperatures [degC]: a list or START:STOP:STEP (default -20,20,90)",
+    )
+    p.add_argument(
+        "--speeds",
+        default="200,500,1000,2000,3000",
+        metavar="SPEC",
+        help="crank speeds [rpm]: a list or START:STOP:STEP",
+    )
+    p.add_argument(
+        "--decay-temperature",
+        type=finite,
+        default=-20.0,
+        metavar="T",
+        help="soak temperature of the decay [degC] (default -20)",
+    )
+    p.add_argument(
+        "--decay-speed",
+        type=finite,
+        default=1000.0,
+        metavar="RPM",
+        help="speed of the decay (default 1000 rpm)",
+    )
+    p.add_argument(
+        "--decay-duration",
+        type=finite,
+        default=10.0,
+        metavar="S",
+        help="motored time of the decay [s] (default 10)",
+    )
     p.add_argument("--plot", action="store_true", help="write the figures into --out DIR")
     add_out_argument(p, "DIR", "the folder of the figures (with --plot)")
     add_json_argument(p)

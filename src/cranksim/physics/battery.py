@@ -263,8 +263,16 @@ def rc_branch_voltage_after(v_start, current, r1, c1, dt):
     return vinf + (v_start - vinf) * np.exp(-dt / (r1 * c1))
 
 
-def thevenin_from_cca(cca, standard="EN", ocv=12.6, split=0.7, tau=2.0, margin=0.85,
-                      activation_energy=10000.0, t_ref=298.15):
+def thevenin_from_cca(
+    cca,
+    standard="EN",
+    ocv=12.6,
+    split=0.7,
+    tau=2.0,
+    margin=0.85,
+    activation_energy=10000.0,
+    t_ref=298.15,
+):
     """Parameters of the one-RC battery model from a cold-cranking-amps rating.
 
     Parameters

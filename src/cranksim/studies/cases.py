@@ -327,5 +327,3 @@ def worker_calibrate(base: LoadedParameters, duration: float | None, start: bool
     except CranksimError:
         return 0.0
     return t_sim
-
-
