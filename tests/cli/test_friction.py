@@ -32,3 +32,12 @@ def test_friction_table_and_bad_input(capsys):
     assert code == 2 and "--out" in err and "Traceback" not in err
     code, _, err = run(capsys, "friction", "--speeds", "0")
     assert code == 2 and "speeds" in err and "Traceback" not in err
+
+
+def test_friction_plot_writes_the_figures(capsys, tmp_path):
+    out = tmp_path / "fr"
+    code, _, err = run(capsys, *FRICTION_QUICK, "--plot", "--out", str(out))
+    assert code == 0, err
+    pngs = sorted(p.name for p in out.glob("*.png"))
+    assert len(pngs) == 2, pngs  # the FMEP curves and the decay
+    assert all((out / p).stat().st_size > 10_000 for p in pngs)

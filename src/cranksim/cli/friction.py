@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import argparse
-import contextlib
+from pathlib import Path
 
 from cranksim.cli.common import (
     add_json_argument,
@@ -86,10 +86,11 @@ def run(args: argparse.Namespace) -> int:
     if args.plot:
         from cranksim.plotting.friction import plot_friction_curves, plot_friction_decay
 
-        with contextlib.nullcontext() if args.out is None else study_folder(args.out):
-            ensure_study_folder(args.out, "friction")
-            plot_friction_curves(curves, args.out)
-            plot_friction_decay(decay, args.out)
+        out = Path(args.out)
+        with study_folder(out):
+            ensure_study_folder(out, "friction")
+            plot_friction_curves(curves, out)
+            plot_friction_decay(decay, out)
     c, d = curves.to_json(), decay.to_json()
     if args.json:
         print_json({"command": "friction", "parameters": loaded.origin, "curves": c,
