@@ -429,10 +429,17 @@ def readme_section(heading: str, text: str | None = None) -> str:
     return "\n".join(lines[start:end]).rstrip() + "\n"
 
 
+#: a README link to a repository file that is not a page of the site (a data file, a folder)
+_REPO_LINK = re.compile(r"\[([^\]]+)\]\(((?:src|tests|benchmarks|examples)/[^)]*?)\)")
+
+
 def docs_links(text: str, depth: int) -> str:
     """README text for a generated page ``depth`` folders below ``docs/``: the README links
-    the docs pages by their path in the repository (``docs/start.md``)."""
-    return text.replace("](docs/", "](" + "../" * depth)
+    the docs pages by their path in the repository (``docs/start.md``); links to other
+    repository files (``tests/reference/...``, ``src/...``) keep their text only (the site
+    has no page for them; the text names the path)."""
+    text = text.replace("](docs/", "](" + "../" * depth)
+    return _REPO_LINK.sub(lambda m: m.group(0) if m.group(2).endswith(".rst") else m.group(1), text)
 
 
 def _examples() -> list[Path]:
