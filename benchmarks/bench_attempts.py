@@ -30,31 +30,14 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import statistics
 import sys
-import time
 import warnings
+
+from timing import medians, timed  # benchmarks/timing.py (the script's folder)
 
 TARGET_S = 2.0  # five 10 s cranking attempts with 30 s pauses, median wall time
 TEMPERATURE_K = 248.15  # -25 C
 CRANK, PAUSE, COUNT = 10.0, 30.0, 5
-
-
-def _timed(fn, *args, **kwargs):
-    w0, c0 = time.perf_counter(), time.process_time()
-    out = fn(*args, **kwargs)
-    return out, time.perf_counter() - w0, time.process_time() - c0
-
-
-def _medians(fn, repeats, *args, **kwargs):
-    """(last result, median wall [s], median CPU [s], all walls) of ``repeats`` calls."""
-    walls, cpus = [], []
-    out = None
-    for _ in range(repeats):
-        out, w, c = _timed(fn, *args, **kwargs)
-        walls.append(w)
-        cpus.append(c)
-    return out, statistics.median(walls), statistics.median(cpus), walls
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -80,12 +63,12 @@ def main(argv: list[str] | None = None) -> int:
         return [simulate_start(params, TEMPERATURE_K) for _ in range(COUNT)]
 
     # (a) and (b): cranking runs
-    _, compile_s, _ = _timed(attempts, params, TEMPERATURE_K, start=False, **kw)
-    res, cranking_s, cranking_cpu, walls = _medians(
+    _, compile_s, _ = timed(attempts, params, TEMPERATURE_K, start=False, **kw)
+    res, cranking_s, cranking_cpu, walls = medians(
         attempts, repeats, params, TEMPERATURE_K, start=False, **kw
     )
-    _timed(five_runs)
-    _, baseline_s, baseline_cpu, _ = _medians(five_runs, repeats)
+    timed(five_runs)
+    _, baseline_s, baseline_cpu, _ = medians(five_runs, repeats)
     ratio = cranking_s / baseline_s
     last = res.attempts[-1]
     print(
@@ -99,12 +82,12 @@ def main(argv: list[str] | None = None) -> int:
         f"wall / {baseline_cpu:.3f} s CPU; attempts / baseline = {ratio:.2f}"
     )
     # (c): whole starts
-    _timed(attempts, params, TEMPERATURE_K, start=True, **kw)
-    sres, starts_s, starts_cpu, _ = _medians(
+    timed(attempts, params, TEMPERATURE_K, start=True, **kw)
+    sres, starts_s, starts_cpu, _ = medians(
         attempts, repeats, params, TEMPERATURE_K, start=True, **kw
     )
-    _timed(five_starts)
-    _, baseline_starts_s, baseline_starts_cpu, _ = _medians(five_starts, repeats)
+    timed(five_starts)
+    _, baseline_starts_s, baseline_starts_cpu, _ = medians(five_starts, repeats)
     ratio_starts = starts_s / baseline_starts_s
     print(
         f"starts     5 whole starts (10 s key, 0.1 ms step; {sres.attempts[0].reason}): median "

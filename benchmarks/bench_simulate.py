@@ -40,6 +40,7 @@ from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
+from timing import medians, timed  # noqa: E402  (benchmarks/timing.py)
 
 MEAN_SPEED_TOLERANCE = 0.005  # relative, the issue's 0.5 %
 PEAK_CURRENT_TOLERANCE = 0.02  # relative, the issue's 2 % (reported, not a failure here)
@@ -48,12 +49,6 @@ TARGET_SPEEDUP = 300.0  # issue 10: at least 300x the plain baseline, like for l
 TARGET_SECOND_PROCESS_S = 0.8  # issue 23: a second run of `cranksim simulate` at most 0.8 s
 SECOND_PROCESS_CODE = "from cranksim.solve.simulate import simulate; simulate()"
 IMPORT_ONLY_CODE = "import cranksim.solve.simulate"
-
-
-def _timed(fn, *args, **kwargs):
-    w0, c0 = time.perf_counter(), time.process_time()
-    out = fn(*args, **kwargs)
-    return out, time.perf_counter() - w0, time.process_time() - c0
 
 
 def _numba_cache_files() -> int:
@@ -119,21 +114,11 @@ def main(argv: list[str] | None = None) -> int:
     kw = {} if args.duration is None else {"duration": duration}
 
     # (a) cranksim: first call = compile or cache load, then repeated calls
-    res, compile_s, compile_cpu = _timed(simulate, params, **kw)
-    walls, cpus = [], []
-    for _ in range(repeats):
-        res, w, c = _timed(simulate, params, **kw)
-        walls.append(w)
-        cpus.append(c)
-    cranksim_s, cranksim_cpu = statistics.median(walls), statistics.median(cpus)
+    res, compile_s, compile_cpu = timed(simulate, params, **kw)
+    res, cranksim_s, cranksim_cpu, walls = medians(simulate, repeats, params, **kw)
     gas_res = res
-    _timed(simulate, poly, **kw)
-    pwalls, pcpus = [], []
-    for _ in range(repeats):
-        res, w, c = _timed(simulate, poly, **kw)
-        pwalls.append(w)
-        pcpus.append(c)
-    poly_s, poly_cpu = statistics.median(pwalls), statistics.median(pcpus)
+    timed(simulate, poly, **kw)
+    res, poly_s, poly_cpu, _ = medians(simulate, repeats, poly, **kw)
     print(
         f"cranksim   polytrope: median {poly_s * 1e3:.1f} ms wall / "
         f"{poly_cpu * 1e3:.1f} ms CPU; the first-law gas costs {cranksim_s / poly_s:.2f}x"
@@ -141,13 +126,8 @@ def main(argv: list[str] | None = None) -> int:
     # the set's own default friction (components: mixed lubrication, film temperatures),
     # which the issue-19 target (60 ms per 20 s run) is about; no baseline has it
     default = load_params("ned-r78m45")
-    _timed(simulate, default, **kw)
-    dwalls, dcpus = [], []
-    for _ in range(repeats):
-        _, w, c = _timed(simulate, default, **kw)
-        dwalls.append(w)
-        dcpus.append(c)
-    default_s, default_cpu = statistics.median(dwalls), statistics.median(dcpus)
+    timed(simulate, default, **kw)
+    _, default_s, default_cpu, _ = medians(simulate, repeats, default, **kw)
     print(
         f"cranksim   default friction ({default.params.models.friction}): median "
         f"{default_s * 1e3:.1f} ms wall / {default_cpu * 1e3:.1f} ms CPU; "
@@ -167,18 +147,14 @@ def main(argv: list[str] | None = None) -> int:
     # (b) the SciPy baseline
     import baseline_scipy
 
-    bwalls, bcpus = [], []
-    for _ in range(max(1, args.baseline_repeats)):
-        base, w, c = _timed(
-            baseline_scipy.simulate_baseline,
-            params,
-            duration=duration,
-            method=args.method,
-            rtol=args.rtol,
-        )
-        bwalls.append(w)
-        bcpus.append(c)
-    baseline_s, baseline_cpu = statistics.median(bwalls), statistics.median(bcpus)
+    base, baseline_s, baseline_cpu, bwalls = medians(
+        baseline_scipy.simulate_baseline,
+        max(1, args.baseline_repeats),
+        params,
+        duration=duration,
+        method=args.method,
+        rtol=args.rtol,
+    )
     print(
         f"baseline   solve_ivp {args.method} rtol {args.rtol:g}: median {baseline_s:.2f} s "
         f"wall / {baseline_cpu:.2f} s CPU over {len(bwalls)} run(s); {base.nfev} right-hand "

@@ -35,25 +35,10 @@ import statistics
 import sys
 import time
 
+from timing import medians, timed  # benchmarks/timing.py (the script's folder)
+
 TARGET_START_S = 0.1  # a full start (key-on to idle) at +20 C, median wall time
 TEMPERATURE_K = 293.15
-
-
-def _timed(fn, *args, **kwargs):
-    w0, c0 = time.perf_counter(), time.process_time()
-    out = fn(*args, **kwargs)
-    return out, time.perf_counter() - w0, time.process_time() - c0
-
-
-def _medians(fn, repeats, *args, **kwargs):
-    """(last result, median wall [s], median CPU [s], all walls) of ``repeats`` calls."""
-    walls, cpus = [], []
-    out = None
-    for _ in range(repeats):
-        out, w, c = _timed(fn, *args, **kwargs)
-        walls.append(w)
-        cpus.append(c)
-    return out, statistics.median(walls), statistics.median(cpus), walls
 
 
 def _split(params, repeats):
@@ -86,7 +71,7 @@ def _split(params, repeats):
         for _ in range(repeats):
             eng_t.append(0.0)
             adv_t.append(0.0)
-            _, w, _ = _timed(start_module.simulate_start, params, TEMPERATURE_K)
+            _, w, _ = timed(start_module.simulate_start, params, TEMPERATURE_K)
             engagement.append(eng_t[-1])
             cranking.append(adv_t[-1])
             total.append(w)
@@ -119,8 +104,8 @@ def main(argv: list[str] | None = None) -> int:
     st = params.params.start
 
     # (a) the start: first call = compile or cache load, then the median
-    res, compile_s, compile_cpu = _timed(simulate_start, params, TEMPERATURE_K)
-    res, start_s, start_cpu, walls = _medians(simulate_start, repeats, params, TEMPERATURE_K)
+    res, compile_s, compile_cpu = timed(simulate_start, params, TEMPERATURE_K)
+    res, start_s, start_cpu, walls = medians(simulate_start, repeats, params, TEMPERATURE_K)
     s = res.summary
     end = s["end_time_s"]
     mesh = s["time_to_mesh_s"]
@@ -141,12 +126,10 @@ def main(argv: list[str] | None = None) -> int:
 
     # (b) the baseline: the cranking run over the same simulated time
     base_kw = {"duration": end, "time_step": st.time_step, "record_every": 10}
-    _timed(simulate, params, TEMPERATURE_K, **base_kw)
-    base, baseline_s, baseline_cpu, _ = _medians(
-        simulate, repeats, params, TEMPERATURE_K, **base_kw
-    )
-    _timed(simulate, params, TEMPERATURE_K, duration=end)
-    base1, baseline_1ms_s, baseline_1ms_cpu, _ = _medians(
+    timed(simulate, params, TEMPERATURE_K, **base_kw)
+    base, baseline_s, baseline_cpu, _ = medians(simulate, repeats, params, TEMPERATURE_K, **base_kw)
+    timed(simulate, params, TEMPERATURE_K, duration=end)
+    base1, baseline_1ms_s, baseline_1ms_cpu, _ = medians(
         simulate, repeats, params, TEMPERATURE_K, duration=end
     )
     ratio = start_s / baseline_s
