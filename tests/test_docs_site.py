@@ -122,6 +122,12 @@ def broken_links(site: Path) -> tuple[list[str], int]:
     return problems, checked
 
 
+#: every test of the site runs on one pytest-xdist worker (``--dist loadgroup`` in
+#: pyproject.toml): that worker builds the site while the others run the rest of the suite,
+#: instead of a second worker waiting idle on the build's lock
+pytestmark = pytest.mark.xdist_group("docs-site")
+
+
 # ---- the build ----------------------------------------------------------------------------------
 @pytest.fixture(scope="session")
 def site(tmp_path_factory) -> Path:

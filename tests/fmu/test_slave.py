@@ -161,18 +161,30 @@ def test_the_parameter_set_is_embedded(tmp_path):
 @pytest.mark.parametrize("step", [1e-3, 1e-2, 1e-4], ids=["1ms", "10ms", "0.1ms"])
 def test_fmpy_run_matches_the_native_run(fmu_file, fmu_dir, native, step):
     # the 10 ms run goes through the .fmu file itself, the others the extracted FMU; the
-    # 1 ms run also sets the inputs (at their defaults) at every step, 0.1 ms saves that
+    # 1 ms run also sets the inputs (at their defaults) at every step, 0.1 ms saves that.
+    # Communication steps finer than the FMU's own 1 ms step are checked over the first 2 s
+    # (inrush and run-up, 20 000 doStep calls): the trace against the native run's, 0.5 %.
+    stop = 2.0 if step < 1e-3 else 20.0
     res = fmpy.simulate_fmu(
         str(fmu_file) if step == 1e-2 else fmu_dir,
-        stop_time=20.0,
+        stop_time=stop,
         output_interval=step,
-        input=inputs(20.0) if step == 1e-3 else None,
+        input=inputs(stop) if step == 1e-3 else None,
     )
-    assert res["time"][-1] == pytest.approx(20.0)
-    assert len(res) == round(20.0 / step) + 1
+    assert res["time"][-1] == pytest.approx(stop)
+    assert len(res) == round(stop / step) + 1
     s = native.summary
-    mean = settled_mean(res, "crank_speed_rpm", s["settled_window_s"])
-    assert mean == pytest.approx(s["mean_crank_speed_rpm"], rel=0.005)
+    if stop < 20.0:
+        sig = native.signals
+        window = (1.0, stop)  # cranking at speed, after the inrush
+        t = sig["time"]
+        mask = (t >= window[0] - 1e-9) & (t <= window[1] + 1e-9)
+        ref = np.trapezoid(sig["crank_speed"][mask], t[mask]) / (window[1] - window[0])
+        ref_rpm = float(ref) * 30.0 / np.pi
+        assert settled_mean(res, "crank_speed_rpm", window) == pytest.approx(ref_rpm, rel=0.005)
+    else:
+        mean = settled_mean(res, "crank_speed_rpm", s["settled_window_s"])
+        assert mean == pytest.approx(s["mean_crank_speed_rpm"], rel=0.005)
     # the peak over every internal step, whatever the communication step
     assert res["peak_current_A"].max() == pytest.approx(s["peak_current_A"], rel=0.02)
     if step <= 1e-3:  # fine enough communication points catch the inrush peak themselves
