@@ -145,6 +145,34 @@ def test_the_droplets_follow_the_d2_law():
     assert 1e-3 < life < 0.05  # milliseconds: shorter than the cranking delays
 
 
+def test_the_spray_evaporates_from_the_start_of_injection_on():
+    # A step that straddles the start of injection: the droplets evaporate over the part of
+    # the step after it, not over the whole step (a first-order error in the step before
+    # the fix). One step of 0.1 ms at 20 rad/s, a quarter of it before the start of
+    # injection: the d^2 law's Euler step at the step's starting temperature, K(650 K) x
+    # 0.75 dt / d0^2, to round-off (rel 1e-12).
+    eng, m, _ = _charge()
+    gas = eng.gas
+    s = gas.state[0]
+    s["fuel"], s["droplet"], s["vapour"], s["dry_temperature"] = 0.0, 0.0, 0.0, 0.0
+    w, dt = 20.0, 1e-4
+    c_a = gas.injection_start - 0.25 * w * dt
+    theta_a = c_a + eng.phases[0]
+    v_a, _, _ = cg._volume(eng, c_a)
+    s["p0"], s["v0"], s["theta0"] = m * R_AIR * 650.0 / v_a, v_a, theta_a
+    cg._first_law_advance(gas, eng, theta_a, w, theta_a + w * dt, w, dt)
+    assert s["fuel"] == pytest.approx(gas.fuel.fuel_mass, rel=1e-12)  # the start quantity
+    f = gas.fuel
+    ts = f.fuel_evaporation_temperature
+    film = 0.5 * (650.0 + ts)
+    k = float(droplet_evaporation_constant(650.0, ts, f.latent_heat, float(cp_air(film)),
+                                           float(air_conductivity(film)),
+                                           f.fuel_liquid_density))  # fmt: skip
+    y = 1.0 - k * 0.75 * dt / s["droplet_d0sq"]
+    assert s["droplet"] == pytest.approx(y, rel=1e-12)
+    assert s["vapour"] == pytest.approx(s["fuel"] * (1.0 - y**1.5), rel=1e-9)
+
+
 def test_without_evaporation_nothing_cools():
     eng, _, _ = _charge(**{"start.evaporation": "none"})
     _run(eng, 0.02)

@@ -371,7 +371,9 @@ def _first_law_advance(gas, eng, theta_a, w_a, theta_b, w_b, dt):
             continue
         m, t_gas = s.mass, s.temperature
         c_a = angle_mod(th_a, FOUR_PI)
+        dt_spray = dt
         if c_a < gas.injection_start <= c_b:  # start of injection: the governor's quantity
+            dt_spray = dt * (c_b - gas.injection_start) / (c_b - c_a)
             s.fuel = injected_fuel(gas.fuel, abs(w_b), theta_b)
             s.fuel_injected += s.fuel
             s.ignition_integral = 0.0
@@ -384,7 +386,7 @@ def _first_law_advance(gas, eng, theta_a, w_a, theta_b, w_b, dt):
         qf1 = combustion_heat_rate(gas.fuel, s, c_a, w_a)
         qf2 = combustion_heat_rate(gas.fuel, s, c_b, w_b)
         # the spray's evaporation over the step (d^2 law) and the energy it takes
-        mv_a, mv_b = spray_evaporation(gas.fuel, s, t_gas, dt)
+        mv_a, mv_b = spray_evaporation(gas.fuel, s, t_gas, dt_spray)
         mdot_v = (mv_b - mv_a) / dt if dt > 0.0 else 0.0
         e1, cv_v = spray_energy(gas.fuel, t_gas)
         qe1 = mdot_v * e1
