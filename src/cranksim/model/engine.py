@@ -268,6 +268,14 @@ def engine_torques(eng, theta, w, percyl, want_percyl):
 
 
 @ENGINE.function
+def engine_inertia(eng, theta):
+    """Engine inertia including the reciprocating masses at crank angle ``theta`` [rad]
+    [kg m^2] (eq 4.2's ``J + J_rec(theta)``): bit for bit the ``j_eng`` of a stage at
+    ``theta``, without the loss torques (for the clutch's engagement impact and the stored
+    energies)."""
+
+
+@ENGINE.function
 def starter_loaded(eng, coupled, t_load):
     """The load state of the starter (for the thesis's Kt switch, 3.7.3): the clutch carries
     torque to an engine; on the bench, a brake torque is applied."""
@@ -294,6 +302,24 @@ def engine_gas_outputs(eng):
 @ENGINE.function
 def engine_friction_outputs(eng):
     """Hottest film temperature of the friction's film nodes [K] (0 without film states)."""
+
+
+@compiled
+def _crank_inertia(eng, theta):
+    r = eng.crank_radius
+    mass = eng.reciprocating_mass * eng.scale_reciprocating
+    j_rec = 0.0  # summed as crank_engine_eval sums it, cylinder by cylinder
+    for k in range(eng.phases.shape[0]):
+        g, _, _, _ = slider_crank_state(
+            theta - eng.phases[k], r, eng.rod_length, eng.pin_offset, eng.pin_offset_angle
+        )
+        j_rec += reciprocating_inertia_from_lever(g, mass, r)
+    return eng.inertia + j_rec
+
+
+@compiled
+def _rigid_inertia(eng, theta):
+    return eng.inertia + 0.0
 
 
 @compiled
@@ -363,15 +389,17 @@ def _inertia_engine(op: Any, theta0: float) -> Any:
     return InertiaEngine(inertia=op.params.engine.inertia)
 
 
-_INERT = {engine_torques: _inertia_engine_eval, starter_loaded: _loaded_when_coupled,
+_INERT = {engine_torques: _inertia_engine_eval, engine_inertia: _rigid_inertia,
+          starter_loaded: _loaded_when_coupled,
           clutch_can_release: _releases, engine_advance: _no_advance,
           engine_gas_outputs: _no_gas_outputs,
           engine_friction_outputs: _no_friction_outputs}  # fmt: skip
 ENGINE.variant(
     "crank_angle",
     CrankEngine,
-    {engine_torques: crank_engine_eval, starter_loaded: _loaded_when_coupled,
-     clutch_can_release: _releases, engine_advance: _crank_advance,
+    {engine_torques: crank_engine_eval, engine_inertia: _crank_inertia,
+     starter_loaded: _loaded_when_coupled, clutch_can_release: _releases,
+     engine_advance: _crank_advance,
      engine_gas_outputs: _crank_gas_outputs,
      engine_friction_outputs: _crank_friction_outputs},
     _crank_engine,

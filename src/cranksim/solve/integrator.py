@@ -21,7 +21,7 @@ import math
 
 from cranksim.jit import compiled
 from cranksim.model.audit import accumulate, powers
-from cranksim.model.drivetrain import stage
+from cranksim.model.drivetrain import Stage, stage
 from cranksim.model.ecu import ecu_advance
 from cranksim.model.electrical import (
     battery_advance,
@@ -38,9 +38,10 @@ from cranksim.model.engine import (
     engine_advance,
     engine_friction_outputs,
     engine_gas_outputs,
+    engine_inertia,
     starter_loaded,
 )
-from cranksim.model.layouts import TraceRow
+from cranksim.model.layouts import Groups, TraceRow
 from cranksim.physics.clutch import engaged_speed_after_impact, engagement_energy_loss
 
 jit = compiled
@@ -196,29 +197,19 @@ def _record(trace, r, row):
 
 
 @jit
-def _engaged_inertia(sys, theta, w, percyl):
-    st, _ = _stage(sys, 0.0, 0.0, theta, w, 0.0, False, percyl, False)
-    return st.j_eng
-
-
-@jit
-def engine_inertia_at(sys, theta, w, percyl):
+def engine_inertia_at(sys, theta):
     """Engine inertia including the reciprocating masses at ``theta`` [rad] [kg m^2]."""
-    return _engaged_inertia(sys, theta, w, percyl)
+    return engine_inertia(sys.engine, theta)
 
 
-@jit
-def start_stage(sys, state, pinion_in, percyl, want_percyl):
-    """The stage (and engine groups) at ``state[0]``: what :func:`integrate` starts from."""
-    s = state[0]
-    coupled = s.engaged > 0.5 and pinion_in
-    return _stage(sys, s.current, s.motor_speed, s.crank_angle, s.crank_speed, s.time, coupled,
-                  percyl, want_percyl)  # fmt: skip
+#: the ``stage0`` argument of :func:`integrate` when it works out its own start stage
+#: (``fresh``): of the types a stage has, so that it adds no compiled specialisation
+NO_STAGE = (Stage(*(0.0,) * len(Stage._fields)), Groups(*(0.0,) * len(Groups._fields)))
 
 
 @jit
 def integrate(sys, src0, state, h, n_steps, stride, pinion_in, want_percyl, trace,
-              percyl_trace, percyl, audit, info, stage0):  # fmt: skip
+              percyl_trace, percyl, audit, info, stage0, fresh):  # fmt: skip
     """Integrate ``n_steps`` steps of ``h`` [s] from ``state``; record every ``stride``-th.
 
     ``sys`` is the :class:`~cranksim.model.system.System`, ``src0`` the
@@ -230,8 +221,11 @@ def integrate(sys, src0, state, h, n_steps, stride, pinion_in, want_percyl, trac
     ``trace[rows, len(TRACE_FIELDS)]`` is the start state; ``percyl_trace[rows, n_cyl]`` (a
     record array of :data:`~cranksim.model.layouts.PER_CYLINDER_DTYPE`) is filled when
     ``want_percyl``; ``percyl`` is its scratch row. Energies are added to ``audit`` [J] in
-    :data:`~cranksim.model.layouts.AUDIT_NAMES` order, counts to ``info[0]``. Returns the
-    status (OK or DIVERGED).
+    :data:`~cranksim.model.layouts.AUDIT_NAMES` order, counts to ``info[0]``. The run
+    starts from the stage ``stage0`` (the last one of the previous piece, so that pieces
+    continue the run exactly), or with ``fresh`` from the stage at ``state[0]`` (per-cylinder
+    records filled when ``want_percyl``). Returns (the status, OK or DIVERGED; the stage at
+    the end).
     """
     s = state[0]
     inf = info[0]
@@ -247,6 +241,8 @@ def integrate(sys, src0, state, h, n_steps, stride, pinion_in, want_percyl, trac
     clutch_loss = 0.0
     t = t0
     st, groups = stage0
+    if fresh:
+        st, groups = _stage(sys, i, wm, theta, w, t0, coupled, percyl, want_percyl)
     p_a = powers(sys.motor, sys.brushes, sys.core, gear, src, i, wm, w, st.t_c, st.t_load,
                  coupled, groups)  # fmt: skip
     src_rec = supply_source(sys.supply, battery_source(sys.battery, src0, v1, soc), t0)
@@ -310,7 +306,7 @@ def integrate(sys, src0, state, h, n_steps, stride, pinion_in, want_percyl, trac
                     separations += 1
                 else:
                     j_m = sys.motor.inertia * gear.planetary_efficiency
-                    j_e = _engaged_inertia(sys, theta, w, percyl)
+                    j_e = engine_inertia(sys.engine, theta)
                     w_new = engaged_speed_after_impact(j_m, wm, n, j_e, w)
                     clutch_loss += engagement_energy_loss(j_m, wm, n, j_e, w)
                     w = w_new

@@ -173,13 +173,11 @@ class Run:
         percyl_trace = np.zeros((rows if per_cylinder else 1, self.n_cylinders),
                                 dtype=PER_CYLINDER_DTYPE)  # fmt: skip
         inputs = (id(self.system.load), pinion_in)
-        if self._stage is None or per_cylinder or inputs != self._stage_inputs:
-            self._stage = integrator.start_stage(
-                self.system, self.state, pinion_in, self.percyl, per_cylinder
-            )
+        fresh = self._stage is None or per_cylinder or inputs != self._stage_inputs
         status, self._stage = integrator.integrate(
             self.system, self.source, self.state, h, n_steps, stride, pinion_in, per_cylinder,
-            trace, percyl_trace, self.percyl, self.audit, self.info, self._stage,
+            trace, percyl_trace, self.percyl, self.audit, self.info,
+            integrator.NO_STAGE if fresh else self._stage, fresh,
         )  # fmt: skip
         self._stage_inputs = inputs
         if status != integrator.OK:
@@ -198,10 +196,7 @@ class Run:
     def engine_inertia(self) -> float:
         """Engine inertia with the reciprocating masses at the current state [kg m^2]."""
         s = self.state[0]
-        return float(
-            integrator.engine_inertia_at(self.system, s["crank_angle"], s["crank_speed"],
-                                         self.percyl)
-        )  # fmt: skip
+        return float(integrator.engine_inertia_at(self.system, s["crank_angle"]))
 
     def stored_energies(self) -> tuple[float, float, float, float]:
         """(engine kinetic, motor kinetic, magnetic, battery polarisation) energies [J]."""
