@@ -39,6 +39,15 @@ carry ``"warnings"``: outside the fitted range -30..+20 C) and the two new ``val
 ``starter-calibrated-both`` and ``starter-holdout-loads``. Every other entry is still the
 cranksim 0.1 recording.
 
+Issue 20 (the start's step) re-recorded ``reference_current.json`` and
+``reference_components.json`` for one intended change of the first-law gas's numerics: its
+Heun step evaluates the wall heat-transfer coefficient and the blow-by flow at both stages
+instead of holding them at the step's start (which made the scheme first order). The engine
+sets' cranking runs at their 1 ms step move by: compression-TDC temperature -1.3 to -3.8 K
+(the old value 2.0 K above the converged one at +22 C, the new one 0.5 K below it), blow-by
+fraction -0.2 %, mean crank speed below 0.05 %, the energy audit's closure error mostly
+smaller; the polytrope runs (the 0.1 comparison) do not move.
+
 Issue 19 made ``models.friction = "components"`` the default of the engine sets. The two
 references above hold the thesis's friction laws: ``reference_0_1.json`` through
 :data:`make_reference.PHYSICS_0_1` (which selects ``thesis``), ``reference_current.json`` by

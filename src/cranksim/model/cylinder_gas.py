@@ -202,8 +202,9 @@ def _volume(eng, th):
 @jit
 def _exchange(gas, eng, k, m, t_gas, th, w):
     """(wall heat-transfer coefficient [W/(m^2 K)], blow-by flow [kg/s]) of cylinder ``k``
-    at the start of a step: both change slowly over one step (the heat flux itself is
-    evaluated with the temperature and area of each stage)."""
+    at the state (``m`` [kg], ``t_gas`` [K], cycle angle ``th`` [rad], crank speed ``w``
+    [rad/s]) of one stage of the gas's Heun step (each stage has its own: both change by
+    tens of per cent within a step while combustion raises the pressure)."""
     volume, _, _ = _volume(eng, th)
     p = m * R_AIR * t_gas / volume
     sp = mean_piston_speed(gas.stroke, abs(w))
@@ -296,10 +297,11 @@ def _dry_step(gas, eng, k, s, m, m_p, th_a, th_b, w_a, w_b, t_w, h_w, dt):
     the real charge's mass, its own heat-transfer coefficient and leak, no evaporation's
     sink, no vapour): what the ignition delay of a correlation measured with sprays sees."""
     t_d = s.dry_temperature
-    h, mdot = _exchange(gas, eng, k, m, t_d, th_a, w_a)
-    _, d1, _, _, _ = _rates(gas, eng, m, t_d, th_a, w_a, h, mdot, 0.0, 0.0, t_w, h_w)
-    _, d2, _, _, _ = _rates(gas, eng, m_p, t_d + dt * d1, th_b, w_b, h, mdot, 0.0, 0.0, t_w,
-                            h_w)  # fmt: skip
+    h1, mdot1 = _exchange(gas, eng, k, m, t_d, th_a, w_a)
+    _, d1, _, _, _ = _rates(gas, eng, m, t_d, th_a, w_a, h1, mdot1, 0.0, 0.0, t_w, h_w)
+    t_dp = t_d + dt * d1
+    h2, mdot2 = _exchange(gas, eng, k, m_p, t_dp, th_b, w_b)
+    _, d2, _, _, _ = _rates(gas, eng, m_p, t_dp, th_b, w_b, h2, mdot2, 0.0, 0.0, t_w, h_w)
     s.dry_temperature = t_d + 0.5 * dt * (d1 + d2)
 
 
@@ -382,7 +384,7 @@ def _first_law_advance(gas, eng, theta_a, w_a, theta_b, w_b, dt):
             spray_start(gas.fuel, s, m, s.v0)
         t_w, h_w = wall_surface(gas.wall, gas, s)
         delay_a = delay_state(gas.fuel, s, s.p0, t_gas)
-        h, mdot = _exchange(gas, eng, k, m, t_gas, th_a, w_a)
+        h1, mdot1 = _exchange(gas, eng, k, m, t_gas, th_a, w_a)
         qf1 = combustion_heat_rate(gas.fuel, s, c_a, w_a)
         qf2 = combustion_heat_rate(gas.fuel, s, c_b, w_b)
         # the spray's evaporation over the step (d^2 law) and the energy it takes
@@ -390,16 +392,19 @@ def _first_law_advance(gas, eng, theta_a, w_a, theta_b, w_b, dt):
         mdot_v = (mv_b - mv_a) / dt if dt > 0.0 else 0.0
         e1, cv_v = spray_energy(gas.fuel, t_gas)
         qe1 = mdot_v * e1
-        dm1, dt1, q1, u1, _ = _rates(gas, eng, m, t_gas, th_a, w_a, h, mdot, qf1 - qe1,
+        dm1, dt1, q1, u1, _ = _rates(gas, eng, m, t_gas, th_a, w_a, h1, mdot1, qf1 - qe1,
                                        mv_a * cv_v / m, t_w, h_w)  # fmt: skip
         m_p, t_p = m + dt * dm1, t_gas + dt * dt1
         e2, _ = spray_energy(gas.fuel, t_p)
         qe2 = mdot_v * e2
-        dm2, dt2, q2, u2, _ = _rates(gas, eng, m_p, t_p, th_b, w_b, h, mdot, qf2 - qe2,
+        # the coefficient and the leak at the predicted state too (Heun's second stage): held
+        # at the step's start they made the scheme first order while combustion raises p, T
+        h2, mdot2 = _exchange(gas, eng, k, m_p, t_p, th_b, w_b)
+        dm2, dt2, q2, u2, _ = _rates(gas, eng, m_p, t_p, th_b, w_b, h2, mdot2, qf2 - qe2,
                                        mv_b * cv_v / m_p, t_w, h_w)  # fmt: skip
         s.mass = m + 0.5 * dt * (dm1 + dm2)
         s.temperature = t_gas + 0.5 * dt * (dt1 + dt2)
-        s.lost += dt * mdot
+        s.lost += 0.5 * dt * (mdot1 + mdot2)
         s.wall_heat -= 0.5 * dt * (q1 + q2)
         s.fuel_heat += 0.5 * dt * (qf1 + qf2)
         s.evaporation_heat += 0.5 * dt * (qe1 + qe2)
@@ -408,9 +413,9 @@ def _first_law_advance(gas, eng, theta_a, w_a, theta_b, w_b, dt):
             _dry_step(gas, eng, k, s, m, m_p, th_a, th_b, w_a, w_b, t_w, h_w, dt)
         s.heat_rate = qf2
         # enthalpy carried out (h = u + R T), or in from the crankcase at wall temperature
-        h1 = u1 + R_AIR * t_gas if mdot >= 0.0 else h_w
-        h2 = u2 + R_AIR * t_p if mdot >= 0.0 else h_w
-        s.blowby_enthalpy += 0.5 * dt * (h1 + h2) * mdot
+        e_out1 = u1 + R_AIR * t_gas if mdot1 >= 0.0 else h_w
+        e_out2 = u2 + R_AIR * t_p if mdot2 >= 0.0 else h_w
+        s.blowby_enthalpy += 0.5 * dt * (e_out1 * mdot1 + e_out2 * mdot2)
         wall_advance(gas.wall, gas, s, -0.5 * dt * (q1 + q2), dt)
         t_w, _ = wall_surface(gas.wall, gas, s)
         v_b, _, _ = _volume(eng, th_b)
