@@ -8,9 +8,9 @@ Runs, in one process:
 (b) the baseline, measured in the same run: cranksim's cranking run ``simulate()`` (the
     motored cranking model of cranksim 0.1's kind, no pull-in, no fuel) over the same
     simulated time as the start (its ``end_time_s``), once with the start's step and
-    recording stride (``start.time_step``, every 10th step: like for like in steps,
-    ``baseline_s``) and once with the set's own 1 ms step (``baseline_1ms_s``); the ratios
-    ``start_s / baseline_s`` are printed. (``bench_simulate.py``'s SciPy baseline has no
+    recording stride (``start.time_step``, a row every 1 ms as the start records: like for
+    like in steps, ``baseline_s``) and once with the set's own 1 ms step (``baseline_1ms_s``);
+    the ratios ``start_s / baseline_s`` are printed. (``bench_simulate.py``'s SciPy baseline has no
     pull-in and no combustion, so it cannot run a start.)
 (c) the split of a start: the pull-in and engagement phase (``run_engagement``, RK4 at
     ``start.engagement_time_step``), the cranking phases (the compiled integrator's
@@ -97,7 +97,7 @@ def main(argv: list[str] | None = None) -> int:
     w0 = time.perf_counter()
     from cranksim.params.loader import load_params
     from cranksim.solve.simulate import simulate
-    from cranksim.solve.start import simulate_start
+    from cranksim.solve.start import RECORD_TIME, simulate_start
 
     import_s = time.perf_counter() - w0
     params = load_params("ned-r78m45")
@@ -125,7 +125,8 @@ def main(argv: list[str] | None = None) -> int:
     )
 
     # (b) the baseline: the cranking run over the same simulated time
-    base_kw = {"duration": end, "time_step": st.time_step, "record_every": 10}
+    every = max(1, int(round(RECORD_TIME / st.time_step)))  # the start's recording stride
+    base_kw = {"duration": end, "time_step": st.time_step, "record_every": every}
     timed(simulate, params, TEMPERATURE_K, **base_kw)
     base, baseline_s, baseline_cpu, _ = medians(simulate, repeats, params, TEMPERATURE_K, **base_kw)
     timed(simulate, params, TEMPERATURE_K, duration=end)
@@ -136,7 +137,7 @@ def main(argv: list[str] | None = None) -> int:
     ratio_1ms = start_s / baseline_1ms_s
     print(
         f"baseline   simulate(duration={end:.4f} s) cranking only, step "
-        f"{st.time_step * 1e3:g} ms, every 10th recorded: median {baseline_s * 1e3:.1f} ms "
+        f"{st.time_step * 1e3:g} ms, every {every}th recorded: median {baseline_s * 1e3:.1f} ms "
         f"wall / {baseline_cpu * 1e3:.1f} ms CPU; start / baseline = {ratio:.2f}"
     )
     h_set = params.params.simulation.time_step

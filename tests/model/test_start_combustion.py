@@ -52,8 +52,12 @@ def _cycle(eng, k, w=30.0, dt=5e-5):
 def test_heat_released_in_a_cycle_is_the_wiebe_integral_of_the_fuel_heat():
     # Reference: Q = m_b LHV eta x_b(theta_EVO) (Wiebe 1970, Heywood eq 9.23) with m_b the
     # fuel the governor injected, limited to what the trapped air can burn (Heywood 3.3),
-    # and the ignition angle the model found; the trapezoid of the
-    # rate over 0.09 deg steps matches the closed form to 1e-5 (second order in the step).
+    # and the ignition angle the model found; the trapezoid of the rate over 0.09 deg steps
+    # matches the closed form to 2e-5: the step in which the ignition is found releases
+    # nothing (the rate is evaluated before the ignition is known), at most the Wiebe
+    # fraction burned over one step, 1 - exp(-a (1.571e-3 / 1.047)^2) = 1.56e-5 (m = 1); the
+    # rest is the trapezoid's, second order in the step. Measured: 1.6e-5 (the ignition late
+    # in its step), 0.5e-5 before the gas's Heun stages moved the ignition angle.
     eng, op = _engine(20.0, {"start.aid": "glow_plugs"})  # the plug makes it ignite surely
     k = 1
     states = _cycle(eng, k)
@@ -67,7 +71,7 @@ def test_heat_released_in_a_cycle_is_the_wiebe_integral_of_the_fuel_heat():
         * wiebe_burned_fraction(c_end, s["ignition_angle"], fuel.burn_duration, fuel.wiebe_a,
                                 fuel.wiebe_m)
     )  # fmt: skip
-    assert s["fuel_heat"] == pytest.approx(expected, rel=1e-5)
+    assert s["fuel_heat"] == pytest.approx(expected, rel=2e-5)
     # below idle speed the governor injects the full start quantity (start.fuel_per_stroke)
     st = op.params.start
     assert s["fuel"] == pytest.approx(st.fuel_per_stroke * st.fuel_density, rel=1e-12)

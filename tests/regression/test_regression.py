@@ -46,7 +46,11 @@ instead of holding them at the step's start (which made the scheme first order).
 sets' cranking runs at their 1 ms step move by: compression-TDC temperature -1.3 to -3.8 K
 (the old value 2.0 K above the converged one at +22 C, the new one 0.5 K below it), blow-by
 fraction -0.2 %, mean crank speed below 0.05 %, the energy audit's closure error mostly
-smaller; the polytrope runs (the 0.1 comparison) do not move.
+smaller; the polytrope runs (the 0.1 comparison) do not move. In the same change the gas's
+pressure extrapolation takes its non-isentropic slope only from steps that turn the crank by
+at least ``cylinder_gas.SLOPE_MIN_ANGLE`` (an engine at rest made it a leak over 1e-5 rad,
+and a pause between attempts diverged): the first steps from rest move the mean speeds by
+below 1e-5 relative.
 
 Issue 19 made ``models.friction = "components"`` the default of the engine sets. The two
 references above hold the thesis's friction laws: ``reference_0_1.json`` through

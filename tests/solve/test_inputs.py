@@ -77,10 +77,12 @@ def test_a_degenerate_engine_is_refused_with_the_reason():
 
 
 def test_a_run_whose_audit_cannot_close_warns_with_its_figure():
-    # the smallest inertia the schema allows at a 5 ms step over 2 s: the audit is off by
-    # 1.48 % (measured), more than its 1 % tolerance, and the run says so in its summary and
-    # as an AccuracyWarning; the default set at its 1 ms step closes and does not warn
-    p = load_params("ned-r78m45", ["engine.inertia=0.001"])
+    # the smallest inertia the schema allows at a 5 ms step over 2 s, the polytrope gas: the
+    # audit is off by 2.58 % (measured), more than its 1 % tolerance, and the run says so in
+    # its summary and as an AccuracyWarning (the first-law gas closes the same run to 0.91 %
+    # since its Heun step takes the heat transfer at both stages); the default set at its
+    # 1 ms step closes and does not warn
+    p = load_params("ned-r78m45", ["engine.inertia=0.001", "models.cylinder_gas=polytrope"])
     with pytest.warns(AccuracyWarning, match="energy audit does not close"):
         r = simulate(p, C0 + 20.0, duration=2.0, time_step=5e-3)
     assert r.summary["energy_audit"]["closure_error_fraction"] > 1e-2

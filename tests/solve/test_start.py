@@ -30,6 +30,7 @@ from cranksim.solve.start import (
     REASON_NO_FUEL,
     REASON_NO_PULL_IN,
     REASON_WEAK_SOLENOID,
+    RECORD_TIME,
     load_test_voltage,
     simulate_start,
 )
@@ -37,7 +38,7 @@ from cranksim.solve.start import (
 C0 = 273.15
 SET = "ned-r78m45"
 MU0 = 4.0e-7 * math.pi  # [H/m], written out here (not imported) for the hand formulas
-H = 1.0e-4  # [s] the set's start.time_step (asserted in test_default_step_is_the_sets)
+H = 2.0e-4  # [s] the set's start.time_step (asserted in test_default_step_is_the_sets)
 RPM = 60.0 / (2.0 * math.pi)
 
 
@@ -246,7 +247,7 @@ def test_key_is_released_at_the_recorded_row_that_reaches_the_release_speed():
 def test_times_converge_as_the_step_halves(warm_fine):
     # Step convergence: halving the cranking step moves the first fire and the idle time by
     # less than 2 ms (both recorded on every step, so resolved to one step). Measured:
-    # first fire 371.366 ms (1e-4 s) and 371.379 ms (5e-5 s), idle 517.046 ms at both.
+    # first fire 373.021 ms (2e-4 s) and 373.020 ms (1e-4 s), idle 773.246 and 773.146 ms.
     fine = _start(time_step=H / 2, record_every=1).summary
     ref = warm_fine.summary
     assert fine["started"] and ref["started"]
@@ -387,9 +388,9 @@ def test_cold_unaided_start_fails_on_compression_temperature():
     cycles = (theta[-1] - (theta[0] + st.sync_angle)) / (4.0 * math.pi)
     assert n_cyl * (cycles - 2.0) <= s["misfires"] <= n_cyl * (cycles + 1.0)
     # the key was released by the cranking time limit, on the first recorded row past it
-    # (rows every record_every x time_step = 1 ms; 1e-6 s of summed-step round-off)
+    # (rows every RECORD_TIME = 1 ms by default; 1e-6 s of summed-step round-off)
     cranked = s["key_release_s"] - s["time_to_mesh_s"]
-    row = 10 * st.time_step
+    row = RECORD_TIME
     assert st.max_cranking_time - 1e-6 <= cranked <= st.max_cranking_time + row + 1e-6
 
 

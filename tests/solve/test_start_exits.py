@@ -21,6 +21,7 @@ from cranksim.params.loader import apply_overrides, load_params
 from cranksim.solve.start import simulate_start
 from cranksim.solve.start_exits import (
     EXIT_NO_FIRE,
+    EXIT_RUN_DOWN,
     NO_FIRE_CYCLES,
     no_fire_in_sight,
     running_down,
@@ -82,7 +83,9 @@ def _both(t_c, aid="none", **over):
         (20.0, "none", {}, None),
         (8.5, "none", {}, None),
         (8.0, "none", {}, None),
-        (2.0, "none", {}, None),  # the cranking speeds up as the films heat: no judgement
+        # the cranking speeds up as the films heat: no no-fire judgement in its 10 s; after
+        # the key release it runs down (measured: the exit at 10.76 s, the full run to 12.01 s)
+        (2.0, "none", {}, EXIT_RUN_DOWN),
         (-25.0, "none", {}, EXIT_NO_FIRE),
         (-25.0, "glow_plugs", {}, None),  # starts with the friction of issue 19
         (-20.0, "glow_plugs", {"start.pre_glow_time": 0.0}, None),

@@ -305,6 +305,15 @@ def _dry_step(gas, eng, k, s, m, m_p, th_a, th_b, w_a, w_b, t_w, h_w, dt):
     s.dry_temperature = t_d + 0.5 * dt * (d1 + d2)
 
 
+#: [rad] the smallest crank-angle change of a step over which the pressure's non-isentropic
+#: change is taken as a slope in the angle (``k_theta``, the stage's extrapolation). An engine
+#: at rest rocks on its compression by 1e-5 rad a step while its charge leaks in time: that
+#: change over so small an angle is no slope (hundreds per radian, either sign), and
+#: extrapolated it turned the run unstable in a pause between attempts (issue 20). Below this
+#: angle (0.006 deg) the slow part is held over the next step: over such a step the leak and
+#: the heat change the pressure by about 1e-5.
+SLOPE_MIN_ANGLE = 1.0e-4
+
 #: [kg] the smallest injection counted as a misfire when it does not ignite: 1 mg (about
 #: 1.2 mm^3 of diesel, a pilot-injection-sized quantity and 2 % of the default start
 #: quantity). The governor trims the injection towards zero near its cut speed; an unignited
@@ -424,7 +433,8 @@ def _first_law_advance(gas, eng, theta_a, w_a, theta_b, w_b, dt):
         s.mass = (s.trapped - s.lost) / (1.0 + gas.crevice_volume * s.temperature / (v_b * t_w))
         p_b = s.mass * R_AIR * s.temperature / v_b
         dth = theta_b - s.theta0
-        if abs(dth) > 1e-12:
+        s.k_theta = 0.0  # an engine (nearly) at rest: the slow part held over the next step
+        if abs(dth) >= SLOPE_MIN_ANGLE:
             s.k_theta = -(math.log(p_b / s.p0) - s.gamma0 * math.log(s.v0 / v_b)) / dth
         _ignition(gas, s, c_a, c_b, w_a, w_b, dt, delay_a, theta_b, p_b)
         if c_a < TWO_PI <= c_b:  # compression TDC passed in this step: interpolated to it

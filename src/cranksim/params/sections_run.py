@@ -84,7 +84,7 @@ class Start(Section):
     time_after_release: float = q(
         "s", 0.1, 30.0, "Simulated time after the key is released when it does not start", 2.0
     )
-    time_step: float = q("s", 1e-6, 1e-3, "Fixed integrator step of the start", 1.0e-4)
+    time_step: float = q("s", 1e-6, 1e-3, "Fixed integrator step of the start", 2.0e-4)
     engagement_time_step: float = q(
         "s", 1e-7, 1e-4, "Fixed step of the pull-in and engagement phase", 2.0e-6
     )

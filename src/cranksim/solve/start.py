@@ -100,6 +100,7 @@ __all__ = [
 ]
 
 CHUNK_TIME = 0.01  # [s] pieces of the cranking phases (the aid's update, the idle band)
+RECORD_TIME = 1.0e-3  # [s] the recorded rows of the cranking phases, by default
 #: columns the start appends to the integrator's trace rows, in this order
 EXTRA_COLUMNS = ("key", "aid_current", "glow_plug_temperature")
 
@@ -133,7 +134,7 @@ def simulate_start(
     aid: str | None = None,
     initial_crank_angle: float | None = None,
     time_step: float | None = None,
-    record_every: int = 10,
+    record_every: int | None = None,
     check_range: bool = True,
     cranking_hook: Callable[[Run, EngagementResult], Run] | None = None,
     chunk_time: float = CHUNK_TIME,
@@ -157,9 +158,10 @@ def simulate_start(
         Crank angle of cylinder 1 from its gas-exchange TDC at rest [rad].
     time_step : float, optional
         Fixed step of the cranking phases [s]; default ``start.time_step``.
-    record_every : int
-        Record every n-th step of the cranking phases (the pull-in phase records every
-        10th of its own steps).
+    record_every : int, optional
+        Record every n-th step of the cranking phases; default the steps of
+        :data:`RECORD_TIME` (1 ms: every 5th of the default 0.2 ms step). The pull-in phase
+        records every 10th of its own steps.
     check_range : bool
         Refuse temperatures outside the validity range -30..+90 C (default).
     cranking_hook : callable, optional
@@ -197,6 +199,8 @@ def simulate_start(
     loaded, op, h, theta0 = _prepare(
         params, temperature, oil_temperature, aid, initial_crank_angle, time_step, check_range
     )
+    if record_every is None:  # rows every RECORD_TIME whatever the step
+        record_every = max(1, int(round(RECORD_TIME / h)))
     if int(record_every) < 1:
         raise SimulationError(f"record_every {record_every!r}: must be an integer >= 1")
     st = op.params.start
