@@ -97,7 +97,7 @@ def main(argv: list[str] | None = None) -> int:
     w0 = time.perf_counter()
     from cranksim.params.loader import load_params
     from cranksim.solve.simulate import simulate
-    from cranksim.solve.start import RECORD_TIME, simulate_start
+    from cranksim.solve.start import record_stride, simulate_start
 
     import_s = time.perf_counter() - w0
     params = load_params("ned-r78m45")
@@ -125,7 +125,7 @@ def main(argv: list[str] | None = None) -> int:
     )
 
     # (b) the baseline: the cranking run over the same simulated time
-    every = max(1, int(round(RECORD_TIME / st.time_step)))  # the start's recording stride
+    every = record_stride(st.time_step)  # the start's recording stride
     base_kw = {"duration": end, "time_step": st.time_step, "record_every": every}
     timed(simulate, params, TEMPERATURE_K, **base_kw)
     base, baseline_s, baseline_cpu, _ = medians(simulate, repeats, params, TEMPERATURE_K, **base_kw)

@@ -175,12 +175,8 @@ def test_fmpy_run_matches_the_native_run(fmu_file, fmu_dir, native, step):
     assert len(res) == round(stop / step) + 1
     s = native.summary
     if stop < 20.0:
-        sig = native.signals
         window = (1.0, stop)  # cranking at speed, after the inrush
-        t = sig["time"]
-        mask = (t >= window[0] - 1e-9) & (t <= window[1] + 1e-9)
-        ref = np.trapezoid(sig["crank_speed"][mask], t[mask]) / (window[1] - window[0])
-        ref_rpm = float(ref) * 30.0 / np.pi
+        ref_rpm = settled_mean(native.signals, "crank_speed", window) * 30.0 / np.pi
         assert settled_mean(res, "crank_speed_rpm", window) == pytest.approx(ref_rpm, rel=0.005)
     else:
         mean = settled_mean(res, "crank_speed_rpm", s["settled_window_s"])

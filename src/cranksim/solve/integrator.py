@@ -196,12 +196,6 @@ def _record(trace, r, row):
         trace[r, k] = row[k]
 
 
-@jit
-def engine_inertia_at(sys, theta):
-    """Engine inertia including the reciprocating masses at ``theta`` [rad] [kg m^2]."""
-    return engine_inertia(sys.engine, theta)
-
-
 #: the ``stage0`` argument of :func:`integrate` when it works out its own start stage
 #: (``fresh``): of the types a stage has, so that it adds no compiled specialisation
 NO_STAGE = (Stage(*(0.0,) * len(Stage._fields)), Groups(*(0.0,) * len(Groups._fields)))

@@ -18,6 +18,7 @@ import numpy as np
 
 from cranksim.errors import SimulationError
 from cranksim.model import electrical as el
+from cranksim.model.engine import engine_inertia
 from cranksim.model.layouts import (
     AUDIT_NAMES,
     INFO_DTYPE,
@@ -196,7 +197,7 @@ class Run:
     def engine_inertia(self) -> float:
         """Engine inertia with the reciprocating masses at the current state [kg m^2]."""
         s = self.state[0]
-        return float(integrator.engine_inertia_at(self.system, s["crank_angle"]))
+        return float(engine_inertia(self.system.engine, float(s["crank_angle"])))
 
     def stored_energies(self) -> tuple[float, float, float, float]:
         """(engine kinetic, motor kinetic, magnetic, battery polarisation) energies [J]."""

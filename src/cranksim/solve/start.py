@@ -101,6 +101,14 @@ __all__ = [
 
 CHUNK_TIME = 0.01  # [s] pieces of the cranking phases (the aid's update, the idle band)
 RECORD_TIME = 1.0e-3  # [s] the recorded rows of the cranking phases, by default
+
+
+def record_stride(h: float) -> int:
+    """The recording stride of the cranking phases at step ``h`` [s] by default: a row every
+    :data:`RECORD_TIME` (to the nearest step)."""
+    return max(1, int(round(RECORD_TIME / h)))
+
+
 #: columns the start appends to the integrator's trace rows, in this order
 EXTRA_COLUMNS = ("key", "aid_current", "glow_plug_temperature")
 
@@ -200,7 +208,7 @@ def simulate_start(
         params, temperature, oil_temperature, aid, initial_crank_angle, time_step, check_range
     )
     if record_every is None:  # rows every RECORD_TIME whatever the step
-        record_every = max(1, int(round(RECORD_TIME / h)))
+        record_every = record_stride(h)
     if int(record_every) < 1:
         raise SimulationError(f"record_every {record_every!r}: must be an integer >= 1")
     st = op.params.start
