@@ -3,7 +3,9 @@ the generated references say what the code says, and the index renders in headle
 
 The site is built once per test session into a temporary folder with ``docs/build.py`` (the
 command the README names; Sphinx ``-W --keep-going``), in a subprocess, so the test works
-alone and from a clean clone (the generated pages go to the gitignored ``docs/_generated``).
+alone and from a clean clone (the generated pages go to the gitignored ``docs/_generated``);
+a site that ``docs/build.py`` built into ``docs/_build/html`` from the sources as they are
+(its stamp) is read instead, as in the CI, which builds it just before the suite.
 The link check crawls every built HTML file: each ``href``/``src`` to a local file must name
 a file that exists, and each ``#fragment`` an ``id`` (or ``name``) in its target page; a
 negative control shows the crawler catches a broken file link and a broken anchor. Chromium
@@ -122,6 +124,16 @@ def broken_links(site: Path) -> tuple[list[str], int]:
     return problems, checked
 
 
+def _docs_build():
+    """docs/build.py as a module (it imports Sphinx only to build)."""
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("docs_build", ROOT / "docs" / "build.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
 #: every test of the site runs on one pytest-xdist worker (``--dist loadgroup`` in
 #: pyproject.toml): that worker builds the site while the others run the rest of the suite,
 #: instead of a second worker waiting idle on the build's lock
@@ -131,13 +143,19 @@ pytestmark = pytest.mark.xdist_group("docs-site")
 # ---- the build ----------------------------------------------------------------------------------
 @pytest.fixture(scope="session")
 def site(tmp_path_factory) -> Path:
-    """The site, built once per test session with ``docs/build.py`` (warnings are errors).
+    """The site, built once per test session with ``docs/build.py`` (warnings are errors),
+    or the one in ``docs/_build/html`` when that is a successful build of the sources as they
+    are (``docs/build.py``'s ``is_built``: the CI builds the site before the suite).
 
     Under pytest-xdist every worker asks for it: the first builds it into a folder the
     workers share (the parent of their base temporary folders) under a file lock, the others
     wait and reuse it (the build's exit status and log are kept beside it)."""
     import fcntl
     import json
+
+    built_there = ROOT / "docs" / "_build" / "html"
+    if _docs_build().is_built(built_there):
+        return built_there
 
     base = tmp_path_factory.getbasetemp()
     if os.environ.get("PYTEST_XDIST_WORKER"):
@@ -164,6 +182,19 @@ def site(tmp_path_factory) -> Path:
         f"docs build failed ({built['returncode']}; warnings are errors):\n{built['log']}"
     )
     return out
+
+
+def test_a_site_is_reused_only_when_built_from_these_sources(tmp_path):
+    build = _docs_build()
+    assert build.is_built(tmp_path) is False  # nothing there
+    (tmp_path / "index.html").write_text("<html></html>")
+    stamp = tmp_path / build.STAMP
+    stamp.write_text(json.dumps({"sources": build.sources_digest()}))
+    assert build.is_built(tmp_path) is True
+    stamp.write_text(json.dumps({"sources": "0" * 64}))  # built from other sources
+    assert build.is_built(tmp_path) is False
+    stamp.write_text("{not json")
+    assert build.is_built(tmp_path) is False
 
 
 def test_site_has_every_section(site):
