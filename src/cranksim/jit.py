@@ -38,18 +38,77 @@ PRUNE_INTERVAL = 3600.0
 _PRUNED = ".cranksim-numba-pruned"  # the time stamp of the last look, beside the folders
 
 
-def compiled(function=None, *, inline: bool = False):
+#: the options of every compiled function (and of the kernel a submodel overload picks)
+JIT_OPTIONS = {"cache": True, "error_model": "numpy"}
+#: the options of code compiled only into compiled callers (no entry point for Python)
+CALLEE_OPTIONS = {**JIT_OPTIONS, "no_cpython_wrapper": True, "no_cfunc_wrapper": True}
+
+
+def compiled(function=None, *, inline: bool = False, python: bool = True):
     """Compile ``function`` with numba: ``cache=True``, ``error_model="numpy"``.
 
     ``inline=True`` makes numba inline it into its compiled callers (``inline="always"``),
-    for the small helpers of the integrator's step. Usable as ``@compiled`` or
-    ``@compiled(inline=True)``.
+    for the small helpers of the integrator's step. ``python=False`` compiles it for compiled
+    callers only (:data:`CALLEE_OPTIONS`): numba writes no entry point for Python, whose
+    unboxing of a whole system tuple is a sizeable part of the compilation. Usable as
+    ``@compiled`` or ``@compiled(inline=True)``. The on-disk cache is numba's, opened at the
+    function's first compilation (:class:`LazyCache`).
     """
-    options = {"cache": True, "error_model": "numpy"}
+    options = {**(JIT_OPTIONS if python else CALLEE_OPTIONS), "cache": False}
     if inline:
         options["inline"] = "always"
     decorate = numba.njit(**options)
-    return decorate if function is None else decorate(function)
+
+    def with_cache(fn):
+        dispatcher = decorate(fn)
+        dispatcher._cache = LazyCache(dispatcher.py_func)
+        return dispatcher
+
+    return with_cache if function is None else with_cache(function)
+
+
+class LazyCache:
+    """numba's on-disk cache of one compiled function (``numba.core.caching.FunctionCache``),
+    opened when the function is first compiled or loaded, and loading without a refresh.
+
+    Two costs of a process that only runs what is cached (``benchmarks/bench_simulate.py``,
+    ``second_process_s``): numba's cache of a function finds and checks its folder when the
+    function is decorated (about 0.14 ms each, about 300 functions), though most of them are
+    never called from Python; and every load first refreshes numba's target context
+    (``BaseContext.refresh``), which imports numba's library of compiled implementations and
+    registers every one of them with the typing and target contexts, which a load does not
+    use: the cached machine code is linked already, and the modules its environments name
+    are imported as it is rebuilt. A load needs numba's runtime (NRT), initialised here as
+    the refresh would. A compilation refreshes the context itself
+    (``numba.core.compiler.compile_extra``).
+    """
+
+    def __init__(self, py_func) -> None:
+        self._py_func = py_func
+        self._cache = None
+
+    def _opened(self):
+        if self._cache is None:
+            from numba.core.caching import FunctionCache
+
+            self._cache = FunctionCache(self._py_func)
+        return self._cache
+
+    def load_overload(self, sig, target_context):
+        """The cached compile result of ``sig``, or None (numba then compiles)."""
+        from numba.core.runtime import nrt
+
+        cache = self._opened()
+        nrt.rtsys.initialize(target_context)
+        # loaded code that calls numba's array functions (np.interp) imports their module as
+        # it is rebuilt, and a compilation (a miss) imports it too: its BLAS probe without
+        # scipy either way (a dictionary look-up once it is imported)
+        _arraymath_without_scipy()
+        with cache._guard_against_spurious_io_errors():
+            return cache._load_overload(sig, target_context)
+
+    def __getattr__(self, name: str):
+        return getattr(self._opened(), name)
 
 
 def sources_digest() -> str:
@@ -216,5 +275,4 @@ def _arraymath_without_scipy() -> None:
             del sys.modules[probe]
 
 
-_arraymath_without_scipy()
 _point_numba_cache()

@@ -25,12 +25,14 @@ names are exactly the choices the schema allows for the family's ``[models]`` ke
 from __future__ import annotations
 
 import functools
+import types
 import typing
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
 from cranksim.errors import SimulationError
+from cranksim.jit import CALLEE_OPTIONS
 from cranksim.model.layouts import Field, named_tuple
 from cranksim.params.schema import SECTIONS, Models
 
@@ -114,11 +116,13 @@ class Family:
                 )
             return kernel(*args)
 
-        @overload(dispatch)
+        # the kernel compiled for a compiled caller is cached on disk (under its own name, see
+        # _in_callers): a caller of another specialisation, in another process, loads it
+        @overload(dispatch, jit_options=CALLEE_OPTIONS)
         @functools.wraps(stub)  # numba reads the stub's signature off the typing function
         def _typer(*args: Any) -> Any:
             kernel = table.get(getattr(args[0], "instance_class", None))
-            return None if kernel is None else kernel.py_func
+            return None if kernel is None else _in_callers(kernel.py_func)
 
         self.functions[stub.__name__] = dispatch
         self._tables[stub.__name__] = table
@@ -207,6 +211,28 @@ class Family:
                     f"models.{self.name}: the schema allows {sorted(allowed)} but the declared "
                     f"variants are {sorted(self.variants)}"
                 )
+
+
+@functools.cache
+def _in_callers(function: Callable[..., Any]) -> Callable[..., Any]:
+    """A copy of a kernel's Python function, for the overload to compile into its callers.
+
+    Under its own name (``<name>_in_callers``) so that numba's disk cache keeps what it
+    compiles apart from the kernel's own entries: code compiled for a compiled caller has
+    no entry point for Python, and a Python call that loaded it would crash.
+    """
+    code = function.__code__
+    name = f"{code.co_name}_in_callers"
+    copy = types.FunctionType(
+        code.replace(co_name=name, co_qualname=f"{code.co_qualname}_in_callers"),
+        function.__globals__,
+        name,
+        function.__defaults__,
+        function.__closure__,
+    )
+    copy.__qualname__ = f"{function.__qualname__}_in_callers"
+    copy.__module__ = function.__module__
+    return copy
 
 
 def _no_parameters(cls: type) -> Callable[..., Any]:

@@ -46,6 +46,7 @@ from cranksim.physics.clutch import engaged_speed_after_impact, engagement_energ
 
 jit = compiled
 inline = compiled(inline=True)
+callee = compiled(python=False)
 
 OK = 0
 DIVERGED = 1
@@ -79,9 +80,11 @@ def _nonlinear_voltage(sys, i, wm, t, coupled):
 
 @inline
 def _stage(sys, i, wm, theta, w, t, coupled, percyl, want_percyl):
+    # ``want_percyl > 0``: a bool, never a literal True or False, so that the stage is compiled
+    # once, not once for each (the per-cylinder branch costs nothing when not taken)
     return stage(
         sys.motor, sys.kt, sys.core, sys.gear, sys.engine, sys.load, i, wm, theta, w, t,
-        coupled, percyl, want_percyl,
+        coupled, percyl, want_percyl > 0,
     )  # fmt: skip
 
 
@@ -139,7 +142,7 @@ def _step(sys, src, i, wm, theta, w, t, coupled, h, st0, percyl):
     return i_n, wm_n, th_n, w_n
 
 
-@inline
+@callee
 def _trial(sys, src, i, wm, theta, w, t, coupled, h, st0, percyl):
     """A step of ``h`` and the stage values (and engine groups) at its end."""
     i1, wm1, th1, w1 = _step(sys, src, i, wm, theta, w, t, coupled, h, st0, percyl)
@@ -147,7 +150,7 @@ def _trial(sys, src, i, wm, theta, w, t, coupled, h, st0, percyl):
     return i1, wm1, th1, w1, st1, groups1
 
 
-@jit
+@callee
 def _row(sys, src, t, i, wm, theta, w, coupled, st, groups):
     """The trace row (:data:`~cranksim.model.layouts.TraceRow`) of one state."""
     gear = sys.gear
@@ -190,7 +193,7 @@ def _row(sys, src, t, i, wm, theta, w, coupled, st, groups):
     )
 
 
-@jit
+@callee
 def _record(trace, r, row):
     for k in range(len(row)):
         trace[r, k] = row[k]
