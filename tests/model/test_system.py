@@ -309,21 +309,3 @@ def test_battery_state_of_charge_falls_and_lowers_the_speed():
         apply_overrides(p, {"battery.state_of_charge": 0.4}), C0 - 19.0, duration=3.0
     ).summary["mean_crank_speed_rpm"]
     assert half < full
-
-
-def test_a_replaced_engine_field_reaches_the_kernels_of_gas_and_friction():
-    """The gas and friction kernels read the engine's ``core`` (the fields without the
-    submodels); ``CrankEngine._replace`` keeps it the same as the engine's own fields."""
-    from cranksim.model.engine import ENGINE, EngineCore
-
-    op = operating_point(NED.params, 293.15, 293.15)
-    eng = ENGINE.resolve("crank_angle", op, 0.0)
-    assert isinstance(eng.core, EngineCore)
-    for f in EngineCore._fields:
-        assert getattr(eng.core, f) is getattr(eng, f), f  # the same values, the same arrays
-    warmer = eng._replace(oil_viscosity=0.5 * eng.oil_viscosity)
-    assert warmer.core.oil_viscosity == 0.5 * eng.oil_viscosity
-    assert warmer.gas is eng.gas and warmer.friction is eng.friction
-    assert eng._replace(gas=eng.gas).core is eng.core  # a submodel replaced: the same core
-    with pytest.raises(ValueError, match="no fields"):
-        eng._replace(bore_typo=0.08)

@@ -448,46 +448,16 @@ CORE_LOSSES.variant(
 )  # fmt: skip
 CORE_LOSSES.check()
 
-
 # ---- time tables of the inputs (measured supply voltage, load torque) ---------------------
-class InputTable(typing.NamedTuple):
-    """A time table of an input, or none: ``times`` [s] increasing, ``values`` in the input's
-    unit, linearly interpolated and held at its end values outside; ``kind`` (:data:`NO_TABLE`,
-    :data:`AS_GIVEN`, :data:`RESISTING`), ``smooth_speed`` [rad/s] of a resisting load's
-    regularised sign ``tanh(w / w_s)``.
+NoTable = named_tuple("NoTable", (), __name__)
 
-    One tuple type for every kind, so that numba compiles the integrator once for all of them
-    (it compiles per combination of submodel types: three table types gave the supply and
-    load families six integrators); the kind costs one branch per call.
-    """
+
+class Table(typing.NamedTuple):
+    """A time table of an input: ``times`` [s] increasing, ``values`` in the input's unit;
+    linearly interpolated, held at its end values outside."""
 
     times: np.ndarray
     values: np.ndarray
-    kind: float
-    smooth_speed: float
-
-
-NO_TABLE, AS_GIVEN, RESISTING = 0.0, 1.0, 2.0
-#: [rad/s] the regularisation speed of a resisting load (as the engine's Coulomb drags)
-RESISTING_SMOOTH_SPEED = 1.0
-
-
-def no_table() -> InputTable:
-    """No input table (the battery model drives the starter; no external load)."""
-    return InputTable(np.array([0.0, 1.0]), np.zeros(2), NO_TABLE, RESISTING_SMOOTH_SPEED)
-
-
-def table(times: np.ndarray, values: np.ndarray) -> InputTable:
-    """A table whose values act as given (``times`` [s], ``values`` in the input's unit)."""
-    return InputTable(times, values, AS_GIVEN, RESISTING_SMOOTH_SPEED)
-
-
-def resisting_table(
-    times: np.ndarray, values: np.ndarray, smooth_speed: float = RESISTING_SMOOTH_SPEED
-) -> InputTable:
-    """A load-torque table of magnitudes [N m] that resist the motion (``smooth_speed``
-    [rad/s] of the regularised sign)."""
-    return InputTable(times, values, RESISTING, float(smooth_speed))
 
 
 SUPPLY = Family("supply", "a measured terminal voltage driving the starter instead of the "
@@ -511,27 +481,48 @@ def load_at(load, t, w):
 
 
 @jit
+def _no_supply(supply, src, t):
+    return src
+
+
+@jit
 def _table_supply(supply, src, t):
-    if supply.kind == NO_TABLE:
-        return src
     u = np.interp(t, supply.times, supply.values)
     return make_source(u, src.r_battery, src.r_cable, src.g_solenoid, 0.0, 0.0, u, src.g_aux)
 
 
+class ResistingTable(typing.NamedTuple):
+    """A load-torque table whose values resist the motion: ``times`` [s], ``values`` [N m]
+    (magnitudes), ``smooth_speed`` [rad/s] of the regularised sign ``tanh(w / w_s)``."""
+
+    times: np.ndarray
+    values: np.ndarray
+    smooth_speed: float
+
+
+#: [rad/s] the regularisation speed of a resisting load (as the engine's Coulomb drags)
+RESISTING_SMOOTH_SPEED = 1.0
+
+
+@jit
+def _no_load(load, t, w):
+    return 0.0
+
+
 @jit
 def _table_load(load, t, w):
-    if load.kind == NO_TABLE:
-        return 0.0
-    value = np.interp(t, load.times, load.values)
-    if load.kind == RESISTING:
-        return value * np.tanh(w / load.smooth_speed)
-    return value
+    return np.interp(t, load.times, load.values)
 
 
-SUPPLY.variant("none", InputTable, {supply_source: _table_supply}, lambda *args: no_table())
-SUPPLY.variant("table", InputTable, {supply_source: _table_supply})
-LOAD.variant("none", InputTable, {load_at: _table_load}, lambda *args: no_table())
-LOAD.variant("table", InputTable, {load_at: _table_load})
-LOAD.variant("resisting", InputTable, {load_at: _table_load})
+@jit
+def _resisting_load(load, t, w):
+    return np.interp(t, load.times, load.values) * np.tanh(w / load.smooth_speed)
+
+
+SUPPLY.variant("none", NoTable, {supply_source: _no_supply})
+SUPPLY.variant("table", Table, {supply_source: _table_supply})
+LOAD.variant("none", NoTable, {load_at: _no_load})
+LOAD.variant("table", Table, {load_at: _table_load})
+LOAD.variant("resisting", ResistingTable, {load_at: _resisting_load})
 SUPPLY.check()
 LOAD.check()

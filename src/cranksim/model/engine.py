@@ -62,53 +62,31 @@ ENGINE_KEYS = (
 #: the regularisation speed of the engine's Coulomb drags (constant drag, timing drive) [rad/s]
 DRAG_SMOOTH_SPEED = 1.0
 
-_SCALARS = (
-    *schema_fields("engine", ENGINE_KEYS),
-    *schema_fields("conditions", ("ambient_pressure",)),
-    Field("crank_radius", "m", "crank radius r = stroke / 2"),
-    Field("drag_smooth_speed", "rad/s", "regularisation speed of the Coulomb drags"),
-    Field("oil_viscosity", "Pa s", "oil viscosity at the oil temperature, eq (4.22)"),
-    Field("ivc_volume", "m^3", "cylinder volume at IVC"),
-    Field("pin_offset_angle", "rad", "pin-offset angle phi = arcsin(delta / (r + L))"),
-    Field("clearance_volume", "m^3", "clearance volume"),
-)
-_ARRAYS = (
-    Field("phases", "rad", "lag of each cylinder's cycle behind cylinder 1's"),
-    Field("v_first", "m^3", "trapped-gas reference volume of the first closed period"),
-    Field("first_until", "rad", "cylinder-1 crank angle at which that first period ends"),
-    Field("valve_events", "rad", "cam-lobe centres of the valve events, crank angle"),
-    Field("kin", "-", "each cylinder's state at the last evaluation (friction.KIN_DTYPE)"),
-)
-#: the engine's fields without its submodels: what the gas and the friction kernels are given,
-#: so that neither is compiled anew for each variant of the other (numba compiles a kernel
-#: for the type of every argument, and a tuple's type is the types of all it holds)
-EngineCore = named_tuple("EngineCore", _SCALARS, __name__, arrays=_ARRAYS)
 CrankEngine = named_tuple(
     "CrankEngine",
-    _SCALARS,
+    (
+        *schema_fields("engine", ENGINE_KEYS),
+        *schema_fields("conditions", ("ambient_pressure",)),
+        Field("crank_radius", "m", "crank radius r = stroke / 2"),
+        Field("drag_smooth_speed", "rad/s", "regularisation speed of the Coulomb drags"),
+        Field("oil_viscosity", "Pa s", "oil viscosity at the oil temperature, eq (4.22)"),
+        Field("ivc_volume", "m^3", "cylinder volume at IVC"),
+        Field("pin_offset_angle", "rad", "pin-offset angle phi = arcsin(delta / (r + L))"),
+        Field("clearance_volume", "m^3", "clearance volume"),
+    ),
     __name__,
-    arrays=_ARRAYS,
+    arrays=(
+        Field("phases", "rad", "lag of each cylinder's cycle behind cylinder 1's"),
+        Field("v_first", "m^3", "trapped-gas reference volume of the first closed period"),
+        Field("first_until", "rad", "cylinder-1 crank angle at which that first period ends"),
+        Field("valve_events", "rad", "cam-lobe centres of the valve events, crank angle"),
+        Field("kin", "-", "each cylinder's state at the last evaluation (friction.KIN_DTYPE)"),
+    ),
     parts=(
-        Field("core", "-", "the fields above as an EngineCore (the same arrays)"),
         Field("gas", "-", "cylinder-gas submodel (Polytrope or FirstLawGas)"),
         Field("friction", "-", "friction submodel (models.friction)"),
     ),
 )
-
-
-def _replace_in_step(self: Any, **changes: Any) -> Any:
-    """``CrankEngine._replace``, which keeps ``core`` the same as the engine's own fields."""
-    values = self._asdict()
-    unknown = sorted(set(changes) - set(values))
-    if unknown:
-        raise ValueError(f"CrankEngine has no fields {unknown}")
-    values.update(changes)
-    if any(values[f] is not getattr(self, f) for f in EngineCore._fields):
-        values["core"] = EngineCore(**{f: values[f] for f in EngineCore._fields})
-    return type(self)(**values)
-
-
-CrankEngine._replace = _replace_in_step
 
 InertiaEngine = named_tuple("InertiaEngine", schema_fields("engine", ("inertia",)), __name__)
 # the starter on a test bench: a brake rigidly on the output shaft, no inertia of its own
@@ -153,18 +131,14 @@ def pack_engine(
         pin_offset_angle=float(pin_offset_angle(r, engine.rod_length, engine.pin_offset)),
         clearance_volume=float(clearance_volume(*geometry)),
     )
-    scalars = {f.name: float(values[f.name]) for f in _SCALARS}
-    arrays = dict(
+    scalars = {f.name: float(values[f.name]) for f in CrankEngine.FIELDS[:-7]}
+    return CrankEngine(
+        **scalars,
         phases=phases,
         v_first=v_first,
         first_until=first_until,
         valve_events=np.array(engine.valve_events, dtype=float),
         kin=np.zeros(n, dtype=KIN_DTYPE),
-    )
-    return CrankEngine(
-        **scalars,
-        **arrays,
-        core=EngineCore(**scalars, **arrays),
         gas=Polytrope(engine.polytropic_index) if gas is None else gas,
         friction=friction,
     )
@@ -237,7 +211,7 @@ def crank_engine_eval(eng, theta, w, percyl, want_percyl):
                 angle_mod(th, FOUR_PI), r, eng.rod_length, eng.pin_offset, eng.pin_offset_angle
             )
             volume = cylinder_volume_from_displacement(y, eng.bore, eng.clearance_volume)
-        p = cylinder_pressure(eng.gas, eng.core, k, th, theta, volume, v_ref)
+        p = cylinder_pressure(eng.gas, eng, k, th, theta, volume, v_ref)
         if p > p_max:
             p_max = p
         t_cp = eng.scale_compression * compression_torque_from_lever(g, p, patm, eng.bore, r)
@@ -257,9 +231,9 @@ def crank_engine_eval(eng, theta, w, percyl, want_percyl):
                                               eng.pin_offset, eng.pin_offset_angle)  # fmt: skip
             v_k = cylinder_volume_from_displacement(y_k, eng.bore, eng.clearance_volume)
             percyl[k].volume = v_k
-            percyl[k].gas_temperature = gas_temperature(eng.gas, eng.core, k, th, p, v_k)
+            percyl[k].gas_temperature = gas_temperature(eng.gas, eng, k, th, p, v_k)
     rings, skirt, bearings, valvetrain, pump, drive = friction_torques(
-        eng.friction, eng.core, w, kin, percyl, want_percyl
+        eng.friction, eng, w, kin, percyl, want_percyl
     )
     t_const = eng.constant_drag_torque
     # no tanh for a zero constant drag (the default); np.divide: no exception path (see the
@@ -375,8 +349,8 @@ def _rigid(eng):
 
 @compiled
 def _crank_advance(eng, theta_a, w_a, theta_b, w_b, dt):
-    gas_advance(eng.gas, eng.core, theta_a, w_a, theta_b, w_b, dt)
-    friction_advance(eng.friction, eng.core, w_a, w_b, dt)
+    gas_advance(eng.gas, eng, theta_a, w_a, theta_b, w_b, dt)
+    friction_advance(eng.friction, eng, w_a, w_b, dt)
 
 
 @compiled

@@ -478,7 +478,7 @@ def _components(op: Any, packed: Any) -> Any:
     values["valve_base_friction"] = float(base)
     values["films"] = initial_films(e, op.oil_temperature)
     fr = pick(ComponentFriction, values)
-    film_viscosities(fr, packed.core, 0.0)
+    film_viscosities(fr, packed, 0.0)
     return fr
 
 

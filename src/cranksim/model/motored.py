@@ -75,7 +75,7 @@ def motored_peak_pressures(eng, theta0, w, h, n_steps, settle_steps, peaks):
     theta = theta0
     for step in range(n_steps):
         theta_b = theta0 + (step + 1) * w * h
-        gas_advance(eng.gas, eng.core, theta, w, theta_b, w, h)
+        gas_advance(eng.gas, eng, theta, w, theta_b, w, h)
         if step >= settle_steps:
             for k in range(peaks.shape[0]):
                 s = eng.gas.state[k]

@@ -23,8 +23,8 @@ class System(NamedTuple):
     gear: Any  # cranksim.model.drivetrain.Gear
     battery: Any  # StaticBattery | RCBattery
     engine: Any  # CrankEngine | InertiaEngine | BenchBrake
-    supply: Any  # InputTable (measured terminal voltage [V]), kind NO_TABLE or AS_GIVEN
-    load: Any  # InputTable (external load torque at the crank [N m]), any kind
+    supply: Any  # NoTable | Table (measured terminal voltage [V])
+    load: Any  # NoTable | Table (external load torque at the crank [N m])
     ecu: Any  # NoEcu | SupplyEcu (a whole start: reset, reboot, injector drivers)
 
 
@@ -45,7 +45,7 @@ def build_system(
     ``pinion_ratio`` replaces Ks (1 on a bench).
     """
     from cranksim.model.ecu import NoEcu
-    from cranksim.model.electrical import StaticBattery, no_table
+    from cranksim.model.electrical import NoTable, StaticBattery
     from cranksim.model.engine import ENGINE
 
     parts = op.parts
@@ -65,7 +65,7 @@ def build_system(
         gear=gear,
         battery=battery,
         engine=engine,
-        supply=no_table() if supply is None else supply,
-        load=no_table() if load is None else load,
+        supply=NoTable() if supply is None else supply,
+        load=NoTable() if load is None else load,
         ecu=NoEcu(),
     )

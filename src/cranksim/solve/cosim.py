@@ -157,7 +157,7 @@ class CrankingSession:
                 raise SimulationError(
                     f"load torque {load_torque!r} N m: allowed {lo:g} .. {hi:g} N m"
                 )
-            system = system._replace(load=el.table(np.array([0.0, 1.0]),
+            system = system._replace(load=el.Table(np.array([0.0, 1.0]),
                                                    np.full(2, float(load_torque))))  # fmt: skip
         if not solenoid_on:  # main contacts open, the pinion pulled out of mesh
             source = external_source(0.0, OPEN_CIRCUIT_OHM, 0.0, 0.0)

@@ -46,7 +46,6 @@ from cranksim.physics.clutch import engaged_speed_after_impact, engagement_energ
 
 jit = compiled
 inline = compiled(inline=True)
-callee = compiled(python=False)
 
 OK = 0
 DIVERGED = 1
@@ -80,11 +79,9 @@ def _nonlinear_voltage(sys, i, wm, t, coupled):
 
 @inline
 def _stage(sys, i, wm, theta, w, t, coupled, percyl, want_percyl):
-    # ``want_percyl > 0``: a bool, never a literal True or False, so that the stage is compiled
-    # once, not once for each (the per-cylinder branch costs nothing when not taken)
     return stage(
         sys.motor, sys.kt, sys.core, sys.gear, sys.engine, sys.load, i, wm, theta, w, t,
-        coupled, percyl, want_percyl > 0,
+        coupled, percyl, want_percyl,
     )  # fmt: skip
 
 
@@ -142,7 +139,7 @@ def _step(sys, src, i, wm, theta, w, t, coupled, h, st0, percyl):
     return i_n, wm_n, th_n, w_n
 
 
-@callee
+@inline
 def _trial(sys, src, i, wm, theta, w, t, coupled, h, st0, percyl):
     """A step of ``h`` and the stage values (and engine groups) at its end."""
     i1, wm1, th1, w1 = _step(sys, src, i, wm, theta, w, t, coupled, h, st0, percyl)
@@ -150,7 +147,7 @@ def _trial(sys, src, i, wm, theta, w, t, coupled, h, st0, percyl):
     return i1, wm1, th1, w1, st1, groups1
 
 
-@callee
+@jit
 def _row(sys, src, t, i, wm, theta, w, coupled, st, groups):
     """The trace row (:data:`~cranksim.model.layouts.TraceRow`) of one state."""
     gear = sys.gear
@@ -193,7 +190,7 @@ def _row(sys, src, t, i, wm, theta, w, coupled, st, groups):
     )
 
 
-@callee
+@jit
 def _record(trace, r, row):
     for k in range(len(row)):
         trace[r, k] = row[k]

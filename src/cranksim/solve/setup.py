@@ -92,7 +92,7 @@ def input_table(
         raise SimulationError(f"{name}: times must increase and all values be finite")
     if np.any(values < lo) or np.any(values > hi):
         raise SimulationError(f"{name}: values must lie in {lo:g} .. {hi:g} {unit}")
-    return el.table(np.ascontiguousarray(times), np.ascontiguousarray(values))
+    return el.Table(np.ascontiguousarray(times), np.ascontiguousarray(values))
 
 
 def battery_source(op: OperatingPoint, steady: bool = False) -> Any:

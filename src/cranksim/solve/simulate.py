@@ -16,9 +16,9 @@ from cranksim.errors import SimulationError
 from cranksim.io.limits import check_trace
 from cranksim.model.electrical import (
     RESISTING_SMOOTH_SPEED,
+    ResistingTable,
     StaticBattery,
     battery_rest,
-    resisting_table,
 )
 from cranksim.model.engine import BenchBrake
 from cranksim.model.layouts import GROUP_NAMES
@@ -136,7 +136,7 @@ def simulate(
                 "load_torque with load_resists: the values are magnitudes of a resisting "
                 f"torque and must be >= 0 N m (got {float(load.values.min()):g})"
             )
-        load = resisting_table(load.times, load.values, RESISTING_SMOOTH_SPEED)
+        load = ResistingTable(load.times, load.values, RESISTING_SMOOTH_SPEED)
     system = chain.assemble_system(op, theta0, supply=supply, load=load)
     source = None if supply is None else chain.supply_source(op, supply)
     run = chain.initial_state(op, system, theta0, h, source=source)
