@@ -40,21 +40,20 @@ _PRUNED = ".cranksim-numba-pruned"  # the time stamp of the last look, beside th
 
 #: the options of every compiled function (and of the kernel a submodel overload picks)
 JIT_OPTIONS = {"cache": True, "error_model": "numpy"}
-#: the options of code compiled only into compiled callers (no entry point for Python)
+#: the options of a submodel kernel compiled into its compiled callers (model/submodel.py):
+#: no entry point for Python
 CALLEE_OPTIONS = {**JIT_OPTIONS, "no_cpython_wrapper": True, "no_cfunc_wrapper": True}
 
 
-def compiled(function=None, *, inline: bool = False, python: bool = True):
+def compiled(function=None, *, inline: bool = False):
     """Compile ``function`` with numba: ``cache=True``, ``error_model="numpy"``.
 
     ``inline=True`` makes numba inline it into its compiled callers (``inline="always"``),
-    for the small helpers of the integrator's step. ``python=False`` compiles it for compiled
-    callers only (:data:`CALLEE_OPTIONS`): numba writes no entry point for Python, whose
-    unboxing of a whole system tuple is a sizeable part of the compilation. Usable as
-    ``@compiled`` or ``@compiled(inline=True)``. The on-disk cache is numba's, opened at the
-    function's first compilation (:class:`LazyCache`).
+    for the small helpers of the integrator's step. Usable as ``@compiled`` or
+    ``@compiled(inline=True)``. The on-disk cache is numba's, opened at the function's first
+    compilation or load (:class:`LazyCache`).
     """
-    options = {**(JIT_OPTIONS if python else CALLEE_OPTIONS), "cache": False}
+    options = {**JIT_OPTIONS, "cache": False}  # the cache is LazyCache, set below
     if inline:
         options["inline"] = "always"
     decorate = numba.njit(**options)
